@@ -1,0 +1,137 @@
+"""The one place that converts between grid cells and map coordinates.
+
+A grid is row-major: cell (i, j) is row i (along map y), column j (along map x). Cell (0, 0)'s
+lower-left corner sits at the map point ``origin_xy``; cell centres are half a cell in. This
+matches ``foxglove.Grid`` (row = y, column = x, pose = the grid's corner), so the arrays can be
+published without transposing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+class OutsideGridError(ValueError):
+    """A map point or cell lies outside the grid."""
+
+
+@dataclass(frozen=True)
+class GridGeometry:
+    """Size and placement of a 2-D grid in the map frame."""
+
+    cell_size_m: float
+    width: int  # columns, along map x
+    height: int  # rows, along map y
+    origin_x_m: float
+    origin_y_m: float
+
+    @classmethod
+    def centred(cls, size_x_m: float = 20.0, size_y_m: float = 20.0, cell_size_m: float = 0.1,
+                centre_x_m: float = 0.0, centre_y_m: float = 0.0) -> "GridGeometry":
+        """A grid of the given extent centred on a map point (the thesis' 20 x 20 m at 10 cm)."""
+        width = int(round(size_x_m / cell_size_m))
+        height = int(round(size_y_m / cell_size_m))
+        return cls(cell_size_m, width, height,
+                   centre_x_m - width * cell_size_m / 2.0,
+                   centre_y_m - height * cell_size_m / 2.0)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (self.height, self.width)
+
+    def cell_of(self, x_m, y_m):
+        """(row, col) integer indices of map points; arrays in, arrays out. No bounds check."""
+        col = np.floor((np.asarray(x_m) - self.origin_x_m) / self.cell_size_m).astype(np.int64)
+        row = np.floor((np.asarray(y_m) - self.origin_y_m) / self.cell_size_m).astype(np.int64)
+        return row, col
+
+    def centre_of(self, row, col):
+        """Map (x, y) of cell centres."""
+        x = self.origin_x_m + (np.asarray(col) + 0.5) * self.cell_size_m
+        y = self.origin_y_m + (np.asarray(row) + 0.5) * self.cell_size_m
+        return x, y
+
+    def contains(self, row, col):
+        row = np.asarray(row)
+        col = np.asarray(col)
+        return (row >= 0) & (row < self.height) & (col >= 0) & (col < self.width)
+
+    def checked_cell(self, x_m: float, y_m: float) -> tuple[int, int]:
+        """Cell of one map point, or :class:`OutsideGridError` naming the point and the grid."""
+        row, col = self.cell_of(x_m, y_m)
+        if not self.contains(row, col):
+            raise OutsideGridError(
+                f"point ({x_m:.2f}, {y_m:.2f}) m is outside the grid "
+                f"x [{self.origin_x_m:.2f}, {self.origin_x_m + self.width * self.cell_size_m:.2f}] "
+                f"y [{self.origin_y_m:.2f}, {self.origin_y_m + self.height * self.cell_size_m:.2f}] m"
+            )
+        return int(row), int(col)
+
+
+# --- Occupancy on the bus -------------------------------------------------------------------
+# Every grid on `map/grid` is a foxglove.Grid with one FLOAT32 field "log_odds" per cell.
+# The count method publishes the same field (occupied -> LOGODDS_MAX, known free -> LOGODDS_MIN,
+# unknown -> 0) so that consumers classify one way whatever method made the map.
+LOGODDS_FIELD = "log_odds"
+LOGODDS_MIN = -2.0
+LOGODDS_MAX = 3.5
+OCCUPIED_ABOVE = 0.85  # log-odds above this is an obstacle (one confident hit)
+FREE_BELOW = -0.4  # log-odds below this is known free (about one clear miss)
+
+FREE = 0
+UNKNOWN = 1
+OCCUPIED = 2
+
+
+def classify(log_odds: np.ndarray, occupied_above: float = OCCUPIED_ABOVE,
+             free_below: float = FREE_BELOW) -> np.ndarray:
+    """uint8 FREE / UNKNOWN / OCCUPIED per cell from log-odds."""
+    out = np.full(log_odds.shape, UNKNOWN, dtype=np.uint8)
+    out[log_odds < free_below] = FREE
+    out[log_odds > occupied_above] = OCCUPIED
+    return out
+
+
+def grid_to_msg(log_odds: np.ndarray, geometry: GridGeometry, stamp_ns: int, frame_id: str = "map"):
+    """foxglove.Grid carrying a float32 log-odds array laid out as ``geometry`` says."""
+    from foxglove_schemas_protobuf.Grid_pb2 import Grid
+    from foxglove_schemas_protobuf.PackedElementField_pb2 import PackedElementField
+
+    if log_odds.shape != geometry.shape:
+        raise ValueError(f"grid array shape {log_odds.shape} != geometry {geometry.shape}")
+    msg = Grid()
+    msg.timestamp.FromNanoseconds(int(stamp_ns))
+    msg.frame_id = frame_id
+    msg.pose.position.x = geometry.origin_x_m
+    msg.pose.position.y = geometry.origin_y_m
+    msg.pose.orientation.w = 1.0
+    msg.column_count = geometry.width
+    msg.cell_size.x = geometry.cell_size_m
+    msg.cell_size.y = geometry.cell_size_m
+    msg.cell_stride = 4
+    msg.row_stride = 4 * geometry.width
+    msg.fields.append(PackedElementField(name=LOGODDS_FIELD, offset=0, type=PackedElementField.FLOAT32))
+    msg.data = np.ascontiguousarray(log_odds, dtype="<f4").tobytes()
+    return msg
+
+
+class BadGridError(ValueError):
+    """A grid message that does not describe a float32 log-odds grid."""
+
+
+def msg_to_grid(msg) -> tuple[np.ndarray, GridGeometry]:
+    """Inverse of :func:`grid_to_msg`; raises :class:`BadGridError` on an inconsistent message."""
+    fields = {f.name: f for f in msg.fields}
+    if LOGODDS_FIELD not in fields or msg.cell_stride != 4 or msg.column_count <= 0:
+        raise BadGridError("grid must have one float32 'log_odds' field with cell_stride 4")
+    width = msg.column_count
+    if msg.row_stride != 4 * width or len(msg.data) % msg.row_stride != 0:
+        raise BadGridError(f"grid data of {len(msg.data)} bytes does not fit rows of {width} cells")
+    height = len(msg.data) // msg.row_stride
+    if msg.cell_size.x <= 0 or abs(msg.cell_size.x - msg.cell_size.y) > 1e-9:
+        raise BadGridError("grid cells must be square with a positive size")
+    geometry = GridGeometry(msg.cell_size.x, width, height, msg.pose.position.x, msg.pose.position.y)
+    log_odds = np.frombuffer(msg.data, dtype="<f4").reshape(height, width)
+    return log_odds, geometry
