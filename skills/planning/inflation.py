@@ -1,0 +1,51 @@
+"""Obstacle inflation and clearance cost for the planner.
+
+The mapping node has its own inflation for what it publishes; the planner must not import
+perception, so it grows obstacles itself from the log-odds grid it receives. The thesis grows
+every occupied cell to a 5 x 5 block (2 cells each side, 20 cm at 10 cm cells) for the 32 cm
+robot: that is ``inflate(occupied, 2)`` with the default square shape.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+
+from skills.planning.result import PlanningError
+
+SHAPES = ("square", "disc")
+
+
+def inflate(occupied: np.ndarray, radius_cells: int, shape: str = "square") -> np.ndarray:
+    """Cells within ``radius_cells`` of an occupied cell (square = Chebyshev, disc = Euclidean)."""
+    if radius_cells < 0:
+        raise PlanningError(f"inflation radius must be >= 0 cells, got {radius_cells}")
+    if shape not in SHAPES:
+        raise PlanningError(f"inflation shape must be one of {SHAPES}, got {shape!r}")
+    occupied = np.asarray(occupied, dtype=bool)
+    if radius_cells == 0 or not occupied.any():
+        return occupied.copy()
+    if shape == "square":
+        size = 2 * radius_cells + 1
+        return ndimage.maximum_filter(occupied, size=size, mode="constant", cval=False)
+    return ndimage.distance_transform_edt(~occupied) <= radius_cells + 1e-9
+
+
+def clearance_cost(blocked: np.ndarray, cell_size_m: float, *, reach_m: float = 0.5,
+                   decay_per_m: float = 6.0, weight: float = 2.0) -> np.ndarray:
+    """Per-cell extra cost that falls off with distance from the blocked cells (Nav2-style).
+
+    cost = weight * exp(-decay * d) for cells nearer than ``reach_m`` to a blocked cell, else 0,
+    with d the distance in metres beyond the blocked region. A* multiplies each move's length by
+    (1 + cost), so a path keeps off walls unless the detour is longer than the cost it saves.
+    """
+    if reach_m < 0 or decay_per_m < 0 or weight < 0:
+        raise PlanningError("clearance reach, decay and weight must be non-negative")
+    blocked = np.asarray(blocked, dtype=bool)
+    if not blocked.any():
+        return np.zeros(blocked.shape)
+    distance_m = (ndimage.distance_transform_edt(~blocked) - 1.0).clip(min=0.0) * cell_size_m
+    cost = weight * np.exp(-decay_per_m * distance_m)
+    cost[distance_m >= reach_m] = 0.0
+    cost[blocked] = 0.0
+    return cost

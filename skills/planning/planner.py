@@ -1,0 +1,99 @@
+"""Plan in map coordinates on a log-odds grid: the entry point the `plan` skill calls."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+from scipy import ndimage
+
+from bus.gridmap import FREE, OCCUPIED, GridGeometry, classify
+from skills.planning.inflation import clearance_cost, inflate
+from skills.planning.result import PlanningError, PlanResult
+from skills.planning.search import plan_astar, plan_bfs
+from skills.planning.smoothing import prune_path
+
+PLANNERS = ("bfs", "astar")
+
+
+def snap_to_free(blocked: np.ndarray, rc: tuple[int, int], tolerance_cells: float) -> tuple[int, int] | None:
+    """Nearest cell that is not blocked within ``tolerance_cells`` (Euclidean), or None.
+
+    Looks only at a window around the cell, so the cost does not grow with the grid.
+    """
+    row, col = rc
+    if not blocked[row, col]:
+        return (row, col)
+    reach = int(math.ceil(tolerance_cells))
+    r0, r1 = max(0, row - reach), min(blocked.shape[0], row + reach + 1)
+    c0, c1 = max(0, col - reach), min(blocked.shape[1], col + reach + 1)
+    window = blocked[r0:r1, c0:c1]
+    if window.all():
+        return None
+    distance, (near_r, near_c) = ndimage.distance_transform_edt(window, return_indices=True)
+    lr, lc = row - r0, col - c0
+    if distance[lr, lc] > tolerance_cells + 1e-9:
+        return None
+    return (int(near_r[lr, lc]) + r0, int(near_c[lr, lc]) + c0)
+
+
+def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
+              start_xy: tuple[float, float], goal_xy: tuple[float, float], *,
+              planner: str = "bfs", inflation_m: float = 0.2, inflation_shape: str = "square",
+              snap_tolerance_m: float = 0.3, use_known_free: bool = True, prune: bool = True,
+              clearance_reach_m: float = 0.5, clearance_weight: float = 2.0,
+              blocked: np.ndarray | None = None) -> PlanResult:
+    """Path from ``start_xy`` to ``goal_xy`` (map metres) through the inflated grid.
+
+    Obstacles (``classify`` OCCUPIED) grow by ``inflation_m`` (thesis: 0.2 m square) unless a
+    ready ``blocked`` mask is given. A start or goal inside that region moves to the nearest
+    free cell within ``snap_tolerance_m`` or the request fails with that reason. A point outside
+    the grid raises :class:`bus.gridmap.OutsideGridError`. ``planner`` is "bfs" (thesis, fewest
+    moves) or "astar" (octile length plus clearance cost). ``path_xy`` holds the pruned
+    waypoints (cell centres); ``cells`` the full cell path.
+    """
+    if planner not in PLANNERS:
+        raise PlanningError(f"planner must be one of {PLANNERS}, got {planner!r}")
+    if grid_log_odds.shape != geometry.shape:
+        raise PlanningError(f"grid shape {grid_log_odds.shape} != geometry shape {geometry.shape}")
+    if inflation_m < 0 or snap_tolerance_m < 0:
+        raise PlanningError("inflation_m and snap_tolerance_m must be non-negative")
+    start_rc = geometry.checked_cell(*start_xy)
+    goal_rc = geometry.checked_cell(*goal_xy)
+    classes = classify(grid_log_odds)
+    if blocked is None:
+        radius_cells = int(round(inflation_m / geometry.cell_size_m))
+        blocked = inflate(classes == OCCUPIED, radius_cells, inflation_shape)
+    elif blocked.shape != geometry.shape:
+        raise PlanningError(f"blocked shape {blocked.shape} != geometry shape {geometry.shape}")
+    known_free = (classes == FREE) if use_known_free else None
+
+    tolerance_cells = snap_tolerance_m / geometry.cell_size_m
+    snapped = {}
+    for name, rc in (("start", start_rc), ("goal", goal_rc)):
+        snapped[name] = snap_to_free(blocked, rc, tolerance_cells)
+        if snapped[name] is None:
+            return PlanResult(False, planner, start_rc=start_rc, goal_rc=goal_rc,
+                              reason=f"{name} {tuple(rc)} is inside an inflated obstacle with no "
+                                     f"free cell within {snap_tolerance_m:.2f} m")
+
+    if planner == "bfs":
+        result = plan_bfs(blocked, known_free, snapped["start"], snapped["goal"])
+    else:
+        cost = clearance_cost(blocked, geometry.cell_size_m, reach_m=clearance_reach_m,
+                              weight=clearance_weight)
+        result = plan_astar(blocked, known_free, snapped["start"], snapped["goal"], cell_cost=cost)
+
+    notes = [f"{name} moved from {tuple(rc)} to {snapped[name]} out of an inflated obstacle"
+             for name, rc in (("start", start_rc), ("goal", goal_rc)) if snapped[name] != rc]
+    reason = "; ".join(([result.reason] if result.reason else []) + notes)
+    if not result.ok:
+        return replace(result, reason=reason)
+    waypoints = prune_path(blocked, result.cells) if prune else result.cells
+    x, y = geometry.centre_of(waypoints[:, 0], waypoints[:, 1])
+    path_xy = np.stack([x, y], axis=1)
+    return replace(result, reason=reason, path_xy=path_xy,
+                    length_m=float(np.linalg.norm(np.diff(path_xy, axis=0), axis=1).sum()),
+                    start_snapped=snapped["start"] != start_rc,
+                    goal_snapped=snapped["goal"] != goal_rc)

@@ -1,0 +1,165 @@
+"""Cell-level grid search: the thesis' two-pass BFS and an octile cost search.
+
+Both run in scipy's compiled graph routines over a graph built with array operations, so no
+Python code runs per grid cell. Both search known-free cells first and fall back to every cell
+that is not blocked, and say which pass found the route.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.sparse import csr_array
+from scipy.sparse.csgraph import breadth_first_order, dijkstra
+
+from bus.gridmap import OutsideGridError
+from skills.planning.graph import STEP_CELLS, GridGraph, build_grid_graph, walk_predecessors
+from skills.planning.result import PASS_KNOWN_FREE, PASS_NOT_BLOCKED, PlanningError, PlanResult
+
+
+def _check_request(blocked: np.ndarray, known_free: np.ndarray | None,
+                   start_rc: tuple[int, int], goal_rc: tuple[int, int]) -> None:
+    if blocked.ndim != 2:
+        raise PlanningError(f"blocked mask must be 2-D, got shape {blocked.shape}")
+    if known_free is not None and known_free.shape != blocked.shape:
+        raise PlanningError(f"known_free shape {known_free.shape} != blocked shape {blocked.shape}")
+    height, width = blocked.shape
+    for name, (row, col) in (("start", start_rc), ("goal", goal_rc)):
+        if not (0 <= row < height and 0 <= col < width):
+            raise OutsideGridError(f"{name} cell ({row}, {col}) is outside the {height} x {width} grid")
+
+
+def path_length_cells(cells: np.ndarray) -> float:
+    """Length of an 8-connected cell path in cell units (straight 1, diagonal sqrt 2)."""
+    if len(cells) < 2:
+        return 0.0
+    steps = np.abs(np.diff(cells, axis=0))
+    diagonal = (steps[:, 0] == 1) & (steps[:, 1] == 1)
+    return float(np.count_nonzero(~diagonal) + math.sqrt(2.0) * np.count_nonzero(diagonal))
+
+
+def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
+            start_rc: tuple[int, int], goal_rc: tuple[int, int]):
+    """(name, passable mask) for each pass, in order. Start and goal count as known free."""
+    not_blocked = ~blocked.astype(bool)
+    if known_free is not None:
+        first = not_blocked & known_free.astype(bool)
+        first[start_rc] = True
+        first[goal_rc] = True
+        yield PASS_KNOWN_FREE, first
+    yield PASS_NOT_BLOCKED, not_blocked
+
+
+def _blocked_endpoint(blocked: np.ndarray, start_rc, goal_rc, planner: str) -> PlanResult | None:
+    for name, rc in (("start", start_rc), ("goal", goal_rc)):
+        if blocked[rc]:
+            return PlanResult(False, planner, reason=f"{name} cell {tuple(rc)} is inside an obstacle",
+                              start_rc=start_rc, goal_rc=goal_rc)
+    return None
+
+
+def _found(planner: str, pass_name: str, graph: GridGraph, nodes: np.ndarray,
+           start_rc, goal_rc) -> PlanResult:
+    cells = graph.cells_of(nodes)
+    return PlanResult(True, planner, pass_used=pass_name, cells=cells,
+                      length_cells=path_length_cells(cells), start_rc=start_rc, goal_rc=goal_rc)
+
+
+def _unreachable(planner: str, known_free: np.ndarray | None, start_rc, goal_rc) -> PlanResult:
+    searched = "known-free cells nor through " if known_free is not None else ""
+    return PlanResult(False, planner,
+                      reason=f"goal {tuple(goal_rc)} unreachable from {tuple(start_rc)}: no route "
+                             f"through {searched}cells that are not obstacles",
+                      start_rc=start_rc, goal_rc=goal_rc)
+
+
+def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
+             start_rc: tuple[int, int], goal_rc: tuple[int, int]) -> PlanResult:
+    """Thesis BFS: fewest 8-connected moves, known-free cells first, then any unblocked cell.
+
+    ``blocked`` is the inflated obstacle mask; ``known_free`` the cells the map has seen free
+    (None skips the first pass). The result's ``pass_used`` says which pass found the route.
+    """
+    start_rc = (int(start_rc[0]), int(start_rc[1]))
+    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
+    _check_request(blocked, known_free, start_rc, goal_rc)
+    failure = _blocked_endpoint(blocked, start_rc, goal_rc, "bfs")
+    if failure is not None:
+        return failure
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc):
+        graph = build_grid_graph(passable)
+        start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
+        _, predecessors = breadth_first_order(graph.graph, start_node, directed=True,
+                                              return_predecessors=True)
+        nodes = walk_predecessors(predecessors, start_node, goal_node)
+        if nodes is not None:
+            return _found("bfs", pass_name, graph, nodes, start_rc, goal_rc)
+    return _unreachable("bfs", known_free, start_rc, goal_rc)
+
+
+def octile_cells(a_rc: tuple[int, int], b_rc: tuple[int, int]) -> float:
+    """Octile distance in cells: the shortest 8-connected length on an empty grid."""
+    d_row, d_col = abs(a_rc[0] - b_rc[0]), abs(a_rc[1] - b_rc[1])
+    return max(d_row, d_col) + (math.sqrt(2.0) - 1.0) * min(d_row, d_col)
+
+
+def _weighted(graph: GridGraph, cell_cost: np.ndarray | None) -> csr_array:
+    """Edge weight = move length x (1 + cost of the entered cell)."""
+    g = graph.graph
+    weights = np.tile(STEP_CELLS, g.shape[0])
+    if cell_cost is not None:
+        height, width = graph.shape
+        padded_cost = np.zeros((height + 2, width + 2))
+        padded_cost[1:-1, 1:-1] = cell_cost
+        weights *= 1.0 + padded_cost.ravel()[g.indices]
+    return csr_array((weights, g.indices, g.indptr), shape=g.shape)
+
+
+def _bounded_dijkstra(weighted: csr_array, start_node: int, goal_node: int,
+                      lower_bound: float) -> np.ndarray:
+    """Dijkstra that stops at a cost limit, widened until the goal is inside it.
+
+    The octile distance is a lower bound of the true cost, so the first search covers a ring of
+    about the goal's distance (as A* with that heuristic would) instead of the whole grid.
+    """
+    limit = 1.5 * lower_bound + 2.0
+    while True:
+        _, predecessors = dijkstra(weighted, directed=True, indices=start_node,
+                                   return_predecessors=True, limit=limit)
+        if predecessors[goal_node] >= 0 or math.isinf(limit):
+            return predecessors
+        limit = limit * 2.0 if limit < 16.0 * (lower_bound + 8.0) else math.inf
+
+
+def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
+               start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
+               cell_cost: np.ndarray | None = None) -> PlanResult:
+    """Least-cost 8-connected path with octile move lengths and an optional per-cell cost.
+
+    ``cell_cost`` (>= 0, e.g. from :func:`skills.planning.inflation.clearance_cost`) makes the
+    path keep away from obstacles like Nav2's inflation layer. Returns the same optimal path as
+    A* with the octile heuristic; the search is scipy's Dijkstra bounded by the octile distance.
+    Two passes like :func:`plan_bfs`.
+    """
+    start_rc = (int(start_rc[0]), int(start_rc[1]))
+    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
+    _check_request(blocked, known_free, start_rc, goal_rc)
+    if cell_cost is not None:
+        if cell_cost.shape != blocked.shape:
+            raise PlanningError(f"cell_cost shape {cell_cost.shape} != grid shape {blocked.shape}")
+        if not np.all(np.isfinite(cell_cost)) or np.any(cell_cost < 0):
+            raise PlanningError("cell_cost must be finite and non-negative")
+    failure = _blocked_endpoint(blocked, start_rc, goal_rc, "astar")
+    if failure is not None:
+        return failure
+    lower_bound = octile_cells(start_rc, goal_rc)
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc):
+        graph = build_grid_graph(passable)
+        start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
+        predecessors = _bounded_dijkstra(_weighted(graph, cell_cost), start_node, goal_node,
+                                         lower_bound)
+        nodes = walk_predecessors(predecessors, start_node, goal_node)
+        if nodes is not None:
+            return _found("astar", pass_name, graph, nodes, start_rc, goal_rc)
+    return _unreachable("astar", known_free, start_rc, goal_rc)
