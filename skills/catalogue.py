@@ -154,7 +154,7 @@ def _check_set_goal(params: Mapping[str, Any]) -> list[str]:
         index = params.get("index", 0)
         count = len(params["waypoints"])
         if isinstance(index, int) and not 0 <= index < count:
-            return [f"index {index} is out of range for {count} waypoints (0..{count - 1})"]
+            return [f"index {index} is out of range: there are {count} waypoints, so 0..{count - 1}"]
     return []
 
 

@@ -42,6 +42,15 @@ UNIT_SUFFIXES: dict[str, str] = {
 
 SKILL_CATEGORIES: tuple[str, ...] = ("action", "condition", "guard")
 
+_TYPE_WORDS = {
+    "float": "a number",
+    "int": "an integer",
+    "bool": "true or false",
+    "str": "a string",
+    "point2": "a point {x, y} in metres",
+    "points2": "a list of points {x, y} in metres",
+}
+
 
 class SpecError(ValueError):
     """A skill or parameter declaration is inconsistent (a programming error, found at import)."""
@@ -92,14 +101,14 @@ class Param:
 
     def describe(self) -> str:
         """Short human text of what the parameter expects: type, unit, range, choices."""
-        text = self.type
-        if self.unit:
+        text = _TYPE_WORDS[self.type]
+        if self.unit and self.type not in ("point2", "points2"):
             text += f" in {self.unit}"
         if self.choices:
             text += " (one of: " + ", ".join(self.choices) + ")"
         bounds = _bounds_text(self)
         if bounds:
-            text += f" {bounds}"
+            text += f", {bounds}"
         return text
 
 

@@ -471,7 +471,9 @@ class _Checker:
                 ok = False
             elif param.default is not None:
                 values[param.name] = param.default
-        return values if ok else None
+        if not ok:
+            return None
+        return {param.name: values[param.name] for param in specs if param.name in values}
 
     def unknown_param(self, owner: str, key: str, pos: Pos, specs: Sequence[Param],
                       slots: Sequence[str]) -> None:

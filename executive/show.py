@@ -1,0 +1,134 @@
+"""Human views of a loaded mission: a unicode tree with parameters, Graphviz dot, PNG through `dot`."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from executive.mission.model import Mission, NodeSpec
+
+__all__ = ["GraphvizMissing", "GraphvizFailed", "format_params", "render_tree", "to_dot", "write_png"]
+
+_SYMBOLS = {
+    "sequence": "→",
+    "reactive_sequence": "⟳→",
+    "fallback": "?",
+    "reactive_fallback": "⟳?",
+    "parallel": "⇉",
+}
+
+
+class GraphvizMissing(RuntimeError):
+    """The `dot` program is not installed, so no PNG can be drawn."""
+
+
+class GraphvizFailed(RuntimeError):
+    """`dot` ran but could not draw the graph."""
+
+
+def _value_text(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, Mapping) and set(value) == {"x", "y"}:
+        return f"({_value_text(value['x'])}, {_value_text(value['y'])})"
+    if isinstance(value, list):
+        return "[" + ", ".join(_value_text(item) for item in value) + "]"
+    if isinstance(value, str):
+        return repr(value) if (" " in value or not value) else value
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def format_params(params: Mapping[str, Any]) -> str:
+    """`key=value` pairs, points as (x, y), floats without trailing zeros."""
+    return " ".join(f"{key}={_value_text(value)}" for key, value in params.items())
+
+
+def _label(node: NodeSpec) -> str:
+    text = node.kind
+    if node.category == "subtree":
+        text = f"subtree {node.kind}"
+    if node.name != node.kind:
+        text += f' "{node.name}"'
+    return text
+
+
+def _slot_names(node: NodeSpec) -> list[str]:
+    if node.kind in ("guard", "while"):
+        return ["condition: ", ""]
+    return [""] * len(node.children)
+
+
+def render_tree(mission: Mission, show_lines: bool = False) -> str:
+    """The tree as indented unicode lines, each node with its parameters (and file line if asked)."""
+    lines = [f"mission {mission.name}" + (f" - {mission.description}" if mission.description else "")]
+    if mission.parameters:
+        lines.append("parameters: " + format_params(mission.parameters))
+
+    def visit(node: NodeSpec, prefix: str, tail: str, slot: str) -> None:
+        params = format_params(node.params)
+        where = f"  [line {node.line}]" if show_lines else ""
+        lines.append(f"{prefix}{tail}{slot}{_label(node)}" + (f"  {params}" if params else "") + where)
+        child_prefix = prefix + ("   " if tail == "└─ " else "│  " if tail else "")
+        slots = _slot_names(node)
+        for index, child in enumerate(node.children):
+            last = index == len(node.children) - 1
+            visit(child, child_prefix, "└─ " if last else "├─ ", slots[index])
+
+    visit(mission.tree, "", "", "")
+    return "\n".join(lines) + "\n"
+
+
+def _dot_escape(text: str) -> str:
+    return text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
+
+
+def to_dot(mission: Mission) -> str:
+    """Graphviz dot text of the tree: composites as boxes, decorators as hexagons, skills as ellipses."""
+    out = [
+        "digraph mission {",
+        f'  label="{_dot_escape(mission.name)}"; labelloc=t; fontname="Helvetica";',
+        '  node [fontname="Helvetica", fontsize=11]; edge [arrowsize=0.6];',
+    ]
+    counter = 0
+
+    def visit(node: NodeSpec) -> str:
+        nonlocal counter
+        node_id = f"n{counter}"
+        counter += 1
+        title = _label(node)
+        if node.kind in _SYMBOLS:
+            title = f"{_SYMBOLS[node.kind]} {title}"
+        params = "\n".join(f"{key}={_value_text(value)}" for key, value in node.params.items())
+        label = title + (f"\n{params}" if params else "")
+        shape = {"composite": "box", "decorator": "hexagon", "subtree": "folder"}.get(node.category, "ellipse")
+        style = ', style="rounded"' if node.category == "composite" else ""
+        out.append(f'  {node_id} [label="{_dot_escape(label)}", shape={shape}{style}];')
+        slots = _slot_names(node)
+        for index, child in enumerate(node.children):
+            child_id = visit(child)
+            edge_label = slots[index].rstrip(": ")
+            attrs = f' [label="{edge_label}", style=dashed]' if edge_label else ""
+            out.append(f"  {node_id} -> {child_id}{attrs};")
+        return node_id
+
+    visit(mission.tree)
+    out.append("}")
+    return "\n".join(out) + "\n"
+
+
+def write_png(dot_text: str, path: str | Path) -> None:
+    """Draw dot text to a PNG file with Graphviz; GraphvizMissing when `dot` is not installed."""
+    dot = shutil.which("dot")
+    if dot is None:
+        raise GraphvizMissing("cannot write a PNG: the Graphviz program 'dot' is not installed "
+                              "(apt-get install graphviz); write the graph with --dot FILE and draw it "
+                              "elsewhere, or paste it into any Graphviz viewer")
+    result = subprocess.run([dot, "-Tpng", "-o", str(path)], input=dot_text.encode(), capture_output=True,
+                            check=False)
+    if result.returncode != 0:
+        raise GraphvizFailed(f"dot failed ({result.returncode}): {result.stderr.decode(errors='replace')}")

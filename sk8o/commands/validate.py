@@ -1,0 +1,41 @@
+"""`sk8o validate FILE...`: check mission files before anything runs; every error of every file."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from executive.mission import validate_file
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "validate", help="check mission files",
+        description="Check mission files: YAML syntax, skills and their parameters, units, ranges, "
+                    "$references and subtrees. Prints every error as file:line:column and exits 1 if any.")
+    parser.add_argument("files", nargs="+", metavar="FILE", help="mission YAML files")
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
+                        help="override a mission parameter, e.g. --set goal.x=4.0 (repeatable)")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print errors only")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate each file; 0 when all are valid, 1 when any has an error."""
+    failed = 0
+    total = 0
+    for file in args.files:
+        errors = validate_file(file, args.overrides)
+        for error in errors:
+            print(error, file=sys.stderr)
+        if errors:
+            failed += 1
+            total += len(errors)
+            print(f"{file}: {len(errors)} error{'s' if len(errors) != 1 else ''}", file=sys.stderr)
+        elif not args.quiet:
+            print(f"{file}: ok")
+    if failed and len(args.files) > 1:
+        print(f"{failed} of {len(args.files)} files have errors ({total} in all)", file=sys.stderr)
+    return 1 if failed else 0
