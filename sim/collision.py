@@ -1,0 +1,49 @@
+"""Ground-truth clearance between the robot's footprint and the world's obstacles.
+
+The footprint is a circle on the floor; an obstacle counts when some part of it is lower than
+the robot's body height (a desk top at 0.72 m does not touch a 0.6 m tall robot, its legs do).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sim.world import World
+
+DEFAULT_BODY_HEIGHT_M = 0.60
+
+
+def min_clearance_m(world: World, x: float, y: float,
+                    body_height_m: float = DEFAULT_BODY_HEIGHT_M) -> float:
+    """Distance in metres from the point (x, y) to the nearest obstacle footprint (negative inside)."""
+    best = math.inf
+    p = np.array([x, y], dtype=float)
+    for wall in world.walls:
+        a = wall.points_xy[:-1]
+        ab = wall.points_xy[1:] - a
+        length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12)
+        u = np.clip(np.einsum("ij,ij->i", p - a, ab) / length2, 0.0, 1.0)
+        closest = a + u[:, None] * ab
+        best = min(best, float(np.min(np.hypot(*(closest - p).T))))
+    for box in world.boxes:
+        if box.z_min_m >= body_height_m:
+            continue
+        c, s = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
+        dx, dy = x - box.centre_xy[0], y - box.centre_xy[1]
+        qx = abs(c * dx + s * dy) - box.size_xy[0] / 2
+        qy = abs(-s * dx + c * dy) - box.size_xy[1] / 2
+        outside = math.hypot(max(qx, 0.0), max(qy, 0.0))
+        best = min(best, outside + min(max(qx, qy), 0.0))
+    for cyl in world.cylinders:
+        if cyl.z_min_m >= body_height_m:
+            continue
+        best = min(best, math.hypot(x - cyl.centre_xy[0], y - cyl.centre_xy[1]) - cyl.radius_m)
+    return best
+
+
+def footprint_collides(world: World, x: float, y: float, radius_m: float = 0.16,
+                       body_height_m: float = DEFAULT_BODY_HEIGHT_M) -> bool:
+    """True when a footprint circle of ``radius_m`` at (x, y) overlaps an obstacle."""
+    return min_clearance_m(world, x, y, body_height_m) < radius_m

@@ -1,0 +1,501 @@
+"""RGB-D rendering of a world as the D455 would see it.
+
+Why it is built this way (the budget is 25 ms per 640x480 frame on one core):
+- every surface except cylinder sides is a planar convex polygon; OpenCV rasterises its
+  near-clipped projection into a coverage mask and the depth along each pixel's ray is solved
+  analytically on the face's screen rectangle only;
+- a pixel ray is ``R @ (xn[col], yn[row], 1)``, so any dot product with it is a row term plus a
+  column term (broadcast, no per-pixel matrix product), and the ray parameter is the z-depth;
+- texturing is deferred: one pass over the final face-id buffer computes texture coordinates and
+  gathers colours from the packed texture atlas of :mod:`sim.textures`;
+- noise comes from tables drawn once, read at a per-frame offset chosen from (seed, stamp), so the
+  same seed, pose and stamp give byte-identical frames in any order.
+
+The camera follows the RealSense optical convention (x right, y down, z forward) and is an ideal
+pinhole (the stream is taken as already rectified; the intrinsics' distortion is not applied).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from bus.camera import DEPTH_MAX_M, DEPTH_MIN_M, D455_640x480, Intrinsics, RgbdFrame
+from sim.textures import LEVELS, TEXELS_PER_M, TILE_TEXELS, material_levels
+from sim.world import World
+
+NEAR_M = 0.05  # clip plane for rasterising; depth below DEPTH_MIN_M is reported invalid anyway
+LIGHT_DIR = np.array([0.35, 0.55, 0.76]) / np.linalg.norm([0.35, 0.55, 0.76])
+VOID_RGB = (25, 25, 30)
+_UV_BIAS = float(1 << 16)  # texels added so texture coordinates stay positive (clean wrap)
+
+
+@dataclass(frozen=True)
+class NoiseModel:
+    """D455-like depth errors: sigma = k * z^2 (2 % at 4 m), dropouts, motion blur."""
+
+    depth_sigma_k_per_m: float = 0.02 / 4.0  # sigma_m = k * z_m^2 -> 0.08 m at 4 m
+    dropout_fraction: float = 0.003
+    colour_noise_levels: int = 3  # +- grey levels of sensor noise
+    exposure_s: float = 1.0 / 30.0  # blur length = angular rate * exposure * focal length
+    blur_min_px: float = 1.5  # no blur below this streak length
+    depth_noise_per_rps: float = 2.0  # extra depth sigma factor per rad/s of angular rate
+    shiny_extra_depth: tuple[float, float] = (0.25, 1.2)  # reflections look this much farther
+
+
+@dataclass
+class _Faces:
+    """Planar convex faces as flat arrays (one row per face, corners counter-clockwise)."""
+
+    corners: np.ndarray  # (F, 4, 3) world
+    normal: np.ndarray  # (F, 3) unit, outward for one-sided faces
+    axis_u: np.ndarray  # (F, 3) unit, texture u direction
+    axis_v: np.ndarray  # (F, 3) unit, texture v direction
+    offset_uv: np.ndarray  # (F, 2) metres added to the texture coordinates
+    one_sided: np.ndarray  # (F,) bool
+    disc: np.ndarray  # (F,) bool: a disc inscribed in the quad (cylinder caps)
+    material: np.ndarray  # (F,) int slot in the atlas
+    shiny: np.ndarray  # (F,) float invalid fraction, or -1 when not shiny
+
+
+class Renderer:
+    """Renders RGB-D frames of ``world`` from camera poses ``T_world_camera``."""
+
+    def __init__(self, world: World, intrinsics: Intrinsics = D455_640x480, seed: int = 0,
+                 noise: NoiseModel | None = None) -> None:
+        self.world = world
+        self.intrinsics = intrinsics
+        self.seed = int(seed)
+        self.noise = noise or NoiseModel()
+        h, w = intrinsics.height, intrinsics.width
+        self._h, self._w = h, w
+        self._xn = ((np.arange(w) - intrinsics.cx) / intrinsics.fx).astype(np.float32)
+        self._yn = ((np.arange(h) - intrinsics.cy) / intrinsics.fy).astype(np.float32)
+
+        materials: list[str] = []
+        faces = _build_faces(world, materials)
+        self._faces = faces
+        self._cylinders = _build_cylinders(world, materials)
+        self._atlas = np.concatenate([material_levels(m, world.seed).reshape(-1)
+                                      for m in materials]) if materials else np.zeros(1, np.uint32)
+
+        f_total = len(faces.normal) + len(self._cylinders)
+        # Per-face tables with one extra sentinel row at the end: face id -1 (no hit) reads it.
+        level_size = TILE_TEXELS * TILE_TEXELS
+        mat = np.concatenate([faces.material, [c["material"] for c in self._cylinders], [0]])
+        self._tex_base = (mat * (LEVELS * level_size)).astype(np.int32)
+        normals = np.concatenate([faces.normal, np.array([c["shade_normal"] for c in self._cylinders]
+                                                         ).reshape(-1, 3), [[0, 0, 1]]])
+        ndl = normals @ LIGHT_DIR
+        two_sided = np.concatenate([~faces.one_sided, np.ones(len(self._cylinders), bool), [False]])
+        ndl = np.where(two_sided, np.abs(ndl), np.maximum(ndl, 0.0))
+        shade = 0.6 + 0.4 * ndl
+        shade[-1] = 0.0
+        self._shade = np.round(shade * 255).astype(np.uint8)
+        au = np.concatenate([faces.axis_u, np.tile([[0.7071, 0.7071, 0.0]], (len(self._cylinders), 1)),
+                             [[0, 0, 0]]]).astype(np.float32)
+        av = np.concatenate([faces.axis_v, np.tile([[0.0, 0.0, 1.0]], (len(self._cylinders), 1)),
+                             [[0, 0, 0]]]).astype(np.float32)
+        origin = np.concatenate([faces.corners[:, 0, :], np.array(
+            [c["origin"] for c in self._cylinders]).reshape(-1, 3), [[0, 0, 0]]])
+        off = np.concatenate([faces.offset_uv, np.array([c["offset_uv"] for c in self._cylinders]
+                                                        ).reshape(-1, 2), [[0, 0]]])
+        # u = axis_u . p + cu, in texels, kept positive so the bit-mask wrap is a plain modulo.
+        self._au = au * TEXELS_PER_M
+        self._av = av * TEXELS_PER_M
+        self._cu = ((off[:, 0] - np.einsum("ij,ij->i", au, origin)) * TEXELS_PER_M + _UV_BIAS
+                    ).astype(np.float32)
+        self._cv = ((off[:, 1] - np.einsum("ij,ij->i", av, origin)) * TEXELS_PER_M + _UV_BIAS
+                    ).astype(np.float32)
+        self._shiny = np.concatenate([faces.shiny, -np.ones(len(self._cylinders) + 1)])
+        self._n_faces = len(faces.normal)
+        self._f_total = f_total
+
+        # Noise tables, read at a random offset each frame.
+        rng = np.random.default_rng([self.seed, 0x5EED])
+        n = h * w
+        self._gauss = rng.standard_normal(2 * n).astype(np.float32)
+        self._uniform = rng.random(2 * n, dtype=np.float32)
+        self._colour_noise = rng.integers(0, 2 * self.noise.colour_noise_levels + 1, (2 * n,),
+                                          dtype=np.uint8)
+        # Scratch buffers (the hot path writes into these instead of allocating).
+        self._t = np.empty((h, w), np.float32)
+        self._id = np.empty((h, w), np.int16)
+        self._mask = np.zeros((h, w), np.uint8)
+
+    # -- public ---------------------------------------------------------------------------------
+
+    def render(self, T_world_camera: np.ndarray, angular_rate_rps: float = 0.0, stamp_ns: int = 0,
+               angular_velocity_camera_rps: np.ndarray | None = None) -> RgbdFrame:
+        """One RGB-D frame seen from ``T_world_camera`` (4x4, optical camera frame -> world).
+
+        ``angular_rate_rps`` blurs the colour image along the image motion (horizontal unless
+        ``angular_velocity_camera_rps`` gives the direction) and adds depth noise.
+        """
+        T = np.asarray(T_world_camera, dtype=np.float64)
+        if T.shape != (4, 4):
+            raise ValueError(f"T_world_camera must be 4x4, got shape {T.shape}")
+        R = T[:3, :3]
+        o = T[:3, 3]
+        self._raycast(R, o)
+        t = self._t
+        ids = self._id
+        colour = self._shade_and_texture(R, o)
+        rng = np.random.default_rng([self.seed, int(stamp_ns) & 0xFFFFFFFFFFFFFFFF])
+        offsets = rng.integers(0, self._h * self._w, 4)
+        depth_mm = self._depth(t, ids, offsets, abs(angular_rate_rps))
+        colour = self._colour_effects(colour, offsets[3], angular_rate_rps, angular_velocity_camera_rps)
+        return RgbdFrame(colour=colour, depth_mm=depth_mm, intrinsics=self.intrinsics,
+                         stamp_ns=int(stamp_ns), meta={"source": "sim", "world": self.world.name})
+
+    def true_depth_m(self, T_world_camera: np.ndarray) -> np.ndarray:
+        """Noise-free z-depth in metres (inf where nothing is hit), for tests and scoring."""
+        T = np.asarray(T_world_camera, dtype=np.float64)
+        self._raycast(T[:3, :3], T[:3, 3])
+        return self._t.copy()
+
+    # -- ray casting ----------------------------------------------------------------------------
+
+    def _raycast(self, R: np.ndarray, o: np.ndarray) -> None:
+        t = self._t
+        ids = self._id
+        t.fill(np.inf)
+        ids.fill(-1)
+        f = self._faces
+        fx, fy = self.intrinsics.fx, self.intrinsics.fy
+        cx, cy = self.intrinsics.cx, self.intrinsics.cy
+        h, w = self._h, self._w
+        xn, yn = self._xn, self._yn
+
+        corners_cam = (f.corners - o) @ R  # (F, 4, 3): world -> camera is R^T (p - o)
+        num = np.einsum("ij,ij->i", f.normal, f.corners[:, 0, :] - o)  # n.(P0 - o)
+        nR = f.normal @ R  # (F, 3): n . d = nR0 xn + nR1 yn + nR2
+        visible = ~(f.one_sided & (num >= -1e-9))
+        zc = corners_cam[:, :, 2]
+        visible &= zc.max(axis=1) > NEAR_M
+        visible &= np.abs(num) > 1e-6
+        mask = self._mask
+        for i in np.flatnonzero(visible):
+            poly = _clip_near(corners_cam[i])
+            if poly is None:
+                continue
+            px = poly[:, 0] / poly[:, 2] * fx + cx
+            py = poly[:, 1] / poly[:, 2] * fy + cy
+            c0 = max(int(math.floor(px.min())), 0)
+            c1 = min(int(math.ceil(px.max())) + 1, w)
+            r0 = max(int(math.floor(py.min())), 0)
+            r1 = min(int(math.ceil(py.max())) + 1, h)
+            if c0 >= c1 or r0 >= r1:
+                continue
+            region = mask[r0:r1, c0:c1]
+            region.fill(0)
+            if f.disc[i]:
+                _fill_disc(region, corners_cam[i], c0, r0, fx, fy, cx, cy)
+            else:
+                pts = np.round(np.stack([px - c0, py - r0], axis=1) * 16).astype(np.int32)
+                cv2.fillConvexPoly(region, pts, 1, lineType=cv2.LINE_8, shift=4)
+            a, b, c = nR[i]
+            nd = (b * yn[r0:r1] + c)[:, None] + (a * xn[c0:c1])[None, :]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                ti = num[i] / nd
+            tr = t[r0:r1, c0:c1]
+            win = region.view(bool) & (ti < tr) & (ti > 0)
+            np.copyto(tr, ti, where=win)
+            ids[r0:r1, c0:c1][win] = i
+        for k, cyl in enumerate(self._cylinders):
+            self._cast_cylinder(cyl, self._n_faces + k, R, o)
+
+    def _cast_cylinder(self, cyl: dict, face_id: int, R: np.ndarray, o: np.ndarray) -> None:
+        """Side of a vertical cylinder: |(o + t d)_xy - c|^2 = r^2 on its screen rectangle."""
+        ox, oy = o[0] - cyl["centre"][0], o[1] - cyl["centre"][1]
+        qc = ox * ox + oy * oy - cyl["radius"] ** 2
+        if qc <= 0.0:
+            return  # camera inside the cylinder: nothing sensible to draw
+        box = _project_box(cyl["bbox"], R, o, self.intrinsics)
+        if box is None:
+            return
+        r0, r1, c0, c1 = box
+        xn = self._xn[c0:c1][None, :]
+        yn = self._yn[r0:r1][:, None]
+        dx = R[0, 0] * xn + (R[0, 1] * yn + R[0, 2])
+        dy = R[1, 0] * xn + (R[1, 1] * yn + R[1, 2])
+        dz = R[2, 0] * xn + (R[2, 1] * yn + R[2, 2])
+        qa = dx * dx + dy * dy
+        qb = 2.0 * (ox * dx + oy * dy)
+        disc = qb * qb - 4.0 * qa * qc
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ti = (-qb - np.sqrt(disc)) / (2.0 * qa)
+        z = o[2] + ti * dz
+        tr = self._t[r0:r1, c0:c1]
+        win = (disc >= 0) & (ti > NEAR_M) & (z >= cyl["z0"]) & (z <= cyl["z1"]) & (ti < tr)
+        np.copyto(tr, ti, where=win)
+        self._id[r0:r1, c0:c1][win] = face_id
+
+    # -- shading --------------------------------------------------------------------------------
+
+    def _shade_and_texture(self, R: np.ndarray, o: np.ndarray) -> np.ndarray:
+        t = self._t
+        ids = self._id
+        hit = ids >= 0
+        tt = np.where(hit, t, 0.0).astype(np.float32)
+        xn, yn = self._xn[None, :], self._yn[:, None]
+        px = o[0] + tt * (R[0, 0] * xn + (R[0, 1] * yn + R[0, 2]))
+        py = o[1] + tt * (R[1, 0] * xn + (R[1, 1] * yn + R[1, 2]))
+        pz = o[2] + tt * (R[2, 0] * xn + (R[2, 1] * yn + R[2, 2]))
+        au, av = self._au, self._av
+        u = au[ids, 0] * px + au[ids, 1] * py + au[ids, 2] * pz + self._cu[ids]
+        v = av[ids, 0] * px + av[ids, 1] * py + av[ids, 2] * pz + self._cv[ids]
+        mask = TILE_TEXELS - 1
+        iu = u.astype(np.int32) & mask
+        iv = v.astype(np.int32) & mask
+        # Mip level from the pixel footprint on the surface (grows with distance and grazing).
+        footprint = tt / self.intrinsics.fx * TEXELS_PER_M * self._grazing(R, o, ids, tt)
+        level = np.digitize(footprint, np.array([1.5, 3.0, 6.0], np.float32)).astype(np.int32)
+        idx = self._tex_base[ids] + level * (TILE_TEXELS * TILE_TEXELS) + iv * TILE_TEXELS + iu
+        rgba = self._atlas[idx].view(np.uint8).reshape(self._h, self._w, 4)
+        rgb = cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB)
+        shade = self._shade[ids]
+        rgb = cv2.multiply(rgb, cv2.cvtColor(shade, cv2.COLOR_GRAY2RGB), scale=1.0 / 255.0)
+        rgb[~hit] = VOID_RGB
+        return rgb
+
+    def _grazing(self, R: np.ndarray, o: np.ndarray, ids: np.ndarray, tt: np.ndarray) -> np.ndarray:
+        """1 / |cos| of the viewing angle on planar faces: t^2 |d| / |n.(P0 - o)| ~ t / dist."""
+        f = self._faces
+        dist = np.abs(np.einsum("ij,ij->i", f.normal, f.corners[:, 0, :] - o))
+        inv = np.concatenate([1.0 / np.maximum(dist, 1e-3), np.zeros(len(self._cylinders) + 1)])
+        g = tt * inv.astype(np.float32)[ids]
+        return np.maximum(g, 1.0)
+
+    # -- sensor effects -------------------------------------------------------------------------
+
+    def _depth(self, t: np.ndarray, ids: np.ndarray, offsets: np.ndarray, rate_rps: float) -> np.ndarray:
+        n = self._h * self._w
+        nm = self.noise
+        g = self._gauss[offsets[0]:offsets[0] + n].reshape(self._h, self._w)
+        u = self._uniform[offsets[1]:offsets[1] + n].reshape(self._h, self._w)
+        k = nm.depth_sigma_k_per_m * (1.0 + nm.depth_noise_per_rps * rate_rps)
+        z = t + (k * t * t) * g
+        shiny = self._shiny[ids]
+        is_shiny = shiny >= 0
+        if is_shiny.any():
+            lo, hi = nm.shiny_extra_depth
+            u2 = self._uniform[offsets[2]:offsets[2] + n].reshape(self._h, self._w)
+            z = np.where(is_shiny, t * (1.0 + lo + (hi - lo) * u2), z)
+        valid = (ids >= 0) & (z >= DEPTH_MIN_M) & (z <= DEPTH_MAX_M) & (u >= nm.dropout_fraction)
+        if is_shiny.any():
+            valid &= ~(is_shiny & (u2 < shiny))
+        depth = np.zeros((self._h, self._w), np.uint16)
+        np.copyto(depth, (z * 1000.0 + 0.5).astype(np.uint16), where=valid)
+        return depth
+
+    def _colour_effects(self, rgb: np.ndarray, offset: int, rate_rps: float,
+                        omega_cam: np.ndarray | None) -> np.ndarray:
+        nm = self.noise
+        length_px = abs(rate_rps) * nm.exposure_s * self.intrinsics.fx
+        if length_px >= nm.blur_min_px:
+            if omega_cam is not None and np.linalg.norm(omega_cam[:2]) > 1e-9:
+                # Rotation about camera y moves the image along x; about x, along y.
+                direction = np.array([omega_cam[1], -omega_cam[0]], dtype=float)
+                direction /= np.linalg.norm(direction)
+            else:
+                direction = np.array([1.0, 0.0])
+            rgb = cv2.filter2D(rgb, -1, _line_kernel(length_px, direction))
+        n = self._h * self._w
+        noise = self._colour_noise[offset:offset + n].reshape(self._h, self._w)
+        noise3 = cv2.cvtColor(noise, cv2.COLOR_GRAY2RGB)
+        rgb = cv2.add(rgb, noise3)
+        return cv2.subtract(rgb, np.full(3, nm.colour_noise_levels, np.float64))
+
+
+def _line_kernel(length_px: float, direction: np.ndarray) -> np.ndarray:
+    """Normalised streak of ``length_px`` pixels along ``direction`` for motion blur."""
+    size = int(math.ceil(length_px)) | 1
+    k = np.zeros((size, size), np.float32)
+    c = size // 2
+    half = length_px / 2.0
+    p0 = (int(round(c - direction[0] * half)), int(round(c - direction[1] * half)))
+    p1 = (int(round(c + direction[0] * half)), int(round(c + direction[1] * half)))
+    cv2.line(k, p0, p1, 1.0, 1)
+    return k / k.sum()
+
+
+def _clip_near(corners_cam: np.ndarray) -> np.ndarray | None:
+    """Clip a convex polygon (camera frame) to z >= NEAR_M (Sutherland-Hodgman, one plane)."""
+    z = corners_cam[:, 2]
+    if (z >= NEAR_M).all():
+        return corners_cam
+    out = []
+    n = len(corners_cam)
+    for j in range(n):
+        a, b = corners_cam[j], corners_cam[(j + 1) % n]
+        za, zb = a[2], b[2]
+        if za >= NEAR_M:
+            out.append(a)
+        if (za >= NEAR_M) != (zb >= NEAR_M):
+            s = (NEAR_M - za) / (zb - za)
+            out.append(a + s * (b - a))
+    if len(out) < 3:
+        return None
+    return np.array(out)
+
+
+def _fill_disc(region: np.ndarray, quad_cam: np.ndarray, c0: int, r0: int, fx: float, fy: float,
+               cx: float, cy: float) -> None:
+    """Rasterise the disc inscribed in a square quad (camera frame) as a polygon of 24 sides."""
+    centre = quad_cam.mean(axis=0)
+    e1 = (quad_cam[1] - quad_cam[0]) / 2.0
+    e2 = (quad_cam[3] - quad_cam[0]) / 2.0
+    ang = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    pts = centre + np.cos(ang)[:, None] * e1 + np.sin(ang)[:, None] * e2
+    poly = _clip_near(pts)
+    if poly is None:
+        return
+    px = poly[:, 0] / poly[:, 2] * fx + cx - c0
+    py = poly[:, 1] / poly[:, 2] * fy + cy - r0
+    cv2.fillConvexPoly(region, np.round(np.stack([px, py], 1) * 16).astype(np.int32), 1,
+                       lineType=cv2.LINE_8, shift=4)
+
+
+def _project_box(bbox: np.ndarray, R: np.ndarray, o: np.ndarray,
+                 intr: Intrinsics) -> tuple[int, int, int, int] | None:
+    """Screen rectangle (r0, r1, c0, c1) covering an axis-aligned box (2x3 min/max), or None."""
+    lo, hi = bbox
+    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+                        for z in (lo[2], hi[2])])
+    cam = (corners - o) @ R
+    z = cam[:, 2]
+    if z.max() <= NEAR_M:
+        return None
+    if z.min() <= NEAR_M:
+        # Part of the box is behind the camera: the clipped hull can reach any image edge.
+        # Clip the 12 edges to the near plane and bound the result.
+        pts = [cam[z > NEAR_M]]
+        for i in range(8):
+            for j in (1, 2, 4):
+                if i & j:
+                    continue
+                a, b = cam[i], cam[i | j]
+                if (a[2] > NEAR_M) != (b[2] > NEAR_M):
+                    s = (NEAR_M - a[2]) / (b[2] - a[2])
+                    pts.append((a + s * (b - a))[None, :])
+        cam = np.concatenate(pts)
+    px = cam[:, 0] / cam[:, 2] * intr.fx + intr.cx
+    py = cam[:, 1] / cam[:, 2] * intr.fy + intr.cy
+    c0 = max(int(math.floor(px.min())), 0)
+    c1 = min(int(math.ceil(px.max())) + 1, intr.width)
+    r0 = max(int(math.floor(py.min())), 0)
+    r1 = min(int(math.ceil(py.max())) + 1, intr.height)
+    if c0 >= c1 or r0 >= r1:
+        return None
+    return r0, r1, c0, c1
+
+
+# --- world -> faces ---------------------------------------------------------------------------
+
+
+def _material_slot(materials: list[str], name: str) -> int:
+    if name not in materials:
+        materials.append(name)
+    return materials.index(name)
+
+
+def _uv_offset(seed: int, index: int) -> tuple[float, float]:
+    rng = np.random.default_rng([seed, index])
+    return tuple(rng.uniform(0.0, TILE_TEXELS / TEXELS_PER_M, 2))
+
+
+def _build_faces(world: World, materials: list[str]) -> _Faces:
+    rows: list[dict] = []
+
+    def add(corners, texture: str, seed: int, index: int, one_sided: bool, outward=None,
+            disc: bool = False, shiny: float = -1.0) -> None:
+        corners = np.asarray(corners, dtype=float)
+        eu = corners[1] - corners[0]
+        ev = corners[3] - corners[0]
+        n = np.cross(eu, ev)
+        n /= np.linalg.norm(n)
+        if outward is not None and np.dot(n, outward) < 0:
+            n = -n
+        rows.append(dict(corners=corners, normal=n, axis_u=eu / np.linalg.norm(eu),
+                         axis_v=ev / np.linalg.norm(ev), offset_uv=_uv_offset(seed, index),
+                         one_sided=one_sided, disc=disc, material=_material_slot(materials, texture),
+                         shiny=shiny))
+
+    sx, sy = world.size_xy_m
+    m = 2.0
+    floor = [[-m, -m, 0], [sx + m, -m, 0], [sx + m, sy + m, 0], [-m, sy + m, 0]]
+    add(floor, "floor", world.seed, 1, True, outward=[0, 0, 1])
+    hc = world.ceiling_height_m
+    ceiling = [[-m, -m, hc], [sx + m, -m, hc], [sx + m, sy + m, hc], [-m, sy + m, hc]]
+    add(ceiling, "ceiling", world.seed, 2, True, outward=[0, 0, -1])
+
+    for wall in world.walls:
+        for k, (a, b) in enumerate(zip(wall.points_xy[:-1], wall.points_xy[1:])):
+            if np.allclose(a, b):
+                continue
+            h = wall.height_m
+            add([[a[0], a[1], 0], [b[0], b[1], 0], [b[0], b[1], h], [a[0], a[1], h]],
+                wall.texture, wall.texture_seed, k, False)
+
+    for box in world.boxes:
+        c, s = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
+        hx, hy = box.size_xy[0] / 2, box.size_xy[1] / 2
+        local = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
+        xy = [(box.centre_xy[0] + c * lx - s * ly, box.centre_xy[1] + s * lx + c * ly)
+              for lx, ly in local]
+        z0, z1 = box.z_min_m, box.z_max_m
+        centre = np.array([box.centre_xy[0], box.centre_xy[1], (z0 + z1) / 2])
+        for k in range(4):
+            a, b = xy[k], xy[(k + 1) % 4]
+            quad = [[a[0], a[1], z0], [b[0], b[1], z0], [b[0], b[1], z1], [a[0], a[1], z1]]
+            add(quad, box.texture, box.texture_seed, k, True,
+                outward=np.mean(quad, axis=0) - centre)
+        top = [[p[0], p[1], z1] for p in xy]
+        add(top, box.texture, box.texture_seed, 4, True, outward=[0, 0, 1])
+        if z0 > 1e-6:
+            add([[p[0], p[1], z0] for p in xy], box.texture, box.texture_seed, 5, True,
+                outward=[0, 0, -1])
+
+    for cyl in world.cylinders:
+        cxy, r = cyl.centre_xy, cyl.radius_m
+        for z, up, k in ((cyl.z_max_m, 1, 0), (cyl.z_min_m, -1, 1)):
+            if up < 0 and z <= 1e-6:
+                continue
+            quad = [[cxy[0] - r, cxy[1] - r, z], [cxy[0] + r, cxy[1] - r, z],
+                    [cxy[0] + r, cxy[1] + r, z], [cxy[0] - r, cxy[1] + r, z]]
+            add(quad, cyl.texture, cyl.texture_seed, 10 + k, True, outward=[0, 0, up], disc=True)
+
+    for k, patch in enumerate(world.shiny):
+        p0 = np.array(patch.p0_xy)
+        p1 = np.array(patch.p1_xy)
+        along = (p1 - p0) / np.linalg.norm(p1 - p0)
+        left = np.array([-along[1], along[0]]) * 0.004  # just in front of the wall it sits on
+        a, b = p0 + left, p1 + left
+        quad = [[a[0], a[1], patch.z_min_m], [b[0], b[1], patch.z_min_m],
+                [b[0], b[1], patch.z_max_m], [a[0], a[1], patch.z_max_m]]
+        add(quad, "whiteboard", world.seed, 100 + k, True,
+            outward=[left[0], left[1], 0.0], shiny=patch.invalid_fraction)
+
+    def stack(key, dtype=float):
+        return np.array([r[key] for r in rows], dtype=dtype)
+
+    return _Faces(corners=stack("corners"), normal=stack("normal"), axis_u=stack("axis_u"),
+                  axis_v=stack("axis_v"), offset_uv=stack("offset_uv"),
+                  one_sided=stack("one_sided", bool), disc=stack("disc", bool),
+                  material=stack("material", np.int64), shiny=stack("shiny"))
+
+
+def _build_cylinders(world: World, materials: list[str]) -> list[dict]:
+    out = []
+    for k, cyl in enumerate(world.cylinders):
+        cxy, r = cyl.centre_xy, cyl.radius_m
+        out.append(dict(
+            centre=cxy, radius=r, z0=cyl.z_min_m, z1=cyl.z_max_m,
+            bbox=np.array([[cxy[0] - r, cxy[1] - r, cyl.z_min_m], [cxy[0] + r, cxy[1] + r, cyl.z_max_m]]),
+            material=_material_slot(materials, cyl.texture), shade_normal=[0.0, -1.0, 0.0],
+            origin=[0.0, 0.0, 0.0], offset_uv=_uv_offset(cyl.texture_seed, 20 + k)))
+    return out

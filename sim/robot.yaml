@@ -1,0 +1,20 @@
+# SK8O as the simulator models it (defaults match sim.robot.RobotParams; SEED.md numbers).
+width_m: 0.32
+radius_m: 0.16
+body_height_m: 0.60
+axle_height_m: 0.08
+camera_height_m: 0.45
+camera_forward_m: 0.0
+camera_pitch_deg: 10.0
+speed_tau_s: 0.35
+yaw_rate_tau_s: 0.15
+pitch_natural_hz: 1.2
+pitch_damping_ratio: 0.25
+pitch_gain: 1.0
+roll_noise_deg: 0.3
+roll_tau_s: 0.4
+slip_noise_fraction: 0.02
+yaw_rate_noise_rps: 0.004
+max_speed_mps: 0.6
+max_yaw_rate_rps: 2.0
+substep_s: 0.005
