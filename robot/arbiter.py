@@ -1,0 +1,242 @@
+"""The arbiter: the last word between any command and the motors.
+
+Order of precedence, highest first:
+1. a latched e-stop: zero until a clearing message arrives;
+2. the joystick, while it is active and for ``manual_hold_s`` after its last active message;
+3. the latest autonomy command, if it is younger than ``watchdog_s``;
+4. otherwise zero (WATCHDOG once an auto command has been seen and gone stale).
+Every output is clipped to the limits; a NaN or infinite input becomes zero.
+
+``Arbiter`` is the pure decision (times passed in, no bus); ``ArbiterNode`` subscribes to
+`cmd/auto`, `cmd/manual` and `cmd/estop` and publishes `cmd/motors` at 15 Hz on the node clock,
+and at once when the mode changes, so a watchdog or e-stop zero is never a whole period late.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import threading
+from dataclasses import dataclass
+from typing import NamedTuple, Protocol
+
+from bus.clock import Clock, nanoseconds
+from bus.node import Bus, Node, Received
+from bus_schemas import sk8o_msgs_pb2 as m
+
+
+class ArbiterError(ValueError):
+    """Arbiter settings that cannot keep the robot safe (negative limits, zero rate)."""
+
+
+class Mode(enum.IntEnum):
+    """Same values as ``MotorCommand.Mode`` on the bus."""
+
+    ZERO = m.MotorCommand.ZERO
+    AUTO = m.MotorCommand.AUTO
+    MANUAL = m.MotorCommand.MANUAL
+    ESTOP = m.MotorCommand.ESTOP
+    WATCHDOG = m.MotorCommand.WATCHDOG
+
+
+class VelocityLike(Protocol):
+    speed_mps: float
+    yaw_rate_rps: float
+
+
+@dataclass(frozen=True)
+class VelocityRef:
+    """A velocity command without the bus message around it."""
+
+    speed_mps: float
+    yaw_rate_rps: float
+    active: bool = True
+
+
+@dataclass(frozen=True)
+class ArbiterLimits:
+    """Hard limits enforced on every output (thesis: 0.25 m/s, 30 deg/s)."""
+
+    max_speed_mps: float = 0.25
+    max_yaw_rate_rps: float = math.radians(30.0)
+
+    def __post_init__(self) -> None:
+        for name in ("max_speed_mps", "max_yaw_rate_rps"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ArbiterError(f"{name} must be finite and >= 0, got {value}")
+
+
+class MotorOutput(NamedTuple):
+    speed_mps: float
+    yaw_rate_rps: float
+    mode: Mode
+    reason: str = ""
+    limited: bool = False
+
+
+def _finite(cmd: VelocityLike) -> bool:
+    return math.isfinite(cmd.speed_mps) and math.isfinite(cmd.yaw_rate_rps)
+
+
+class Arbiter:
+    """Pure arbitration state; callers pass the time of each event on their clock."""
+
+    def __init__(self, limits: ArbiterLimits | None = None, watchdog_s: float = 0.3,
+                 manual_hold_s: float = 0.5) -> None:
+        if not (watchdog_s > 0 and manual_hold_s >= 0):
+            raise ArbiterError(f"watchdog_s must be > 0 and manual_hold_s >= 0, got "
+                               f"{watchdog_s}, {manual_hold_s}")
+        self.limits = limits or ArbiterLimits()
+        self.watchdog_ns = nanoseconds(watchdog_s)
+        self.manual_hold_ns = nanoseconds(manual_hold_s)
+        self._auto: tuple[float, float] | None = None
+        self._auto_ns: int | None = None
+        self._auto_bad = False
+        self._manual: tuple[float, float] = (0.0, 0.0)
+        self._manual_ns: int | None = None
+        self._manual_bad = False
+        self._estop = False
+        self._estop_reason = ""
+        self.rejected = 0  # non-finite commands replaced by zero
+
+    def on_auto(self, cmd: VelocityLike, now_ns: int) -> None:
+        """A fresh autonomy command, received at ``now_ns``."""
+        self._auto_bad = not _finite(cmd)
+        self.rejected += self._auto_bad
+        self._auto = (0.0, 0.0) if self._auto_bad else (float(cmd.speed_mps), float(cmd.yaw_rate_rps))
+        self._auto_ns = int(now_ns)
+
+    def on_manual(self, cmd: VelocityLike, now_ns: int) -> None:
+        """A joystick message; an active one starts or extends manual control."""
+        self._manual_bad = not _finite(cmd)
+        self.rejected += self._manual_bad
+        active = bool(getattr(cmd, "active", True))
+        if self._manual_bad or not active:
+            self._manual = (0.0, 0.0)  # released stick: hold still, then hand back
+        else:
+            self._manual = (float(cmd.speed_mps), float(cmd.yaw_rate_rps))
+        if active:
+            self._manual_ns = int(now_ns)
+
+    def on_estop(self, latched: bool, reason: str = "") -> None:
+        """Engage (latch) or clear the e-stop. Only an explicit clear releases it."""
+        self._estop = bool(latched)
+        self._estop_reason = reason
+
+    @property
+    def estop_engaged(self) -> bool:
+        return self._estop
+
+    def output(self, now_ns: int) -> MotorOutput:
+        """What the motors get at ``now_ns``."""
+        if self._estop:
+            return MotorOutput(0.0, 0.0, Mode.ESTOP, self._estop_reason or "e-stop engaged")
+        if self._manual_ns is not None and now_ns - self._manual_ns <= self.manual_hold_ns:
+            if self._manual_bad:
+                return MotorOutput(0.0, 0.0, Mode.MANUAL, "non-finite joystick command replaced by zero")
+            return self._clipped(*self._manual, Mode.MANUAL, "joystick active")
+        if self._auto_ns is None:
+            return MotorOutput(0.0, 0.0, Mode.ZERO, "no command yet")
+        age_ns = now_ns - self._auto_ns
+        if age_ns > self.watchdog_ns:
+            return MotorOutput(0.0, 0.0, Mode.WATCHDOG,
+                               f"no auto command for {age_ns / 1e9:.2f} s (limit {self.watchdog_ns / 1e9:.2f} s)")
+        if self._auto_bad:
+            return MotorOutput(0.0, 0.0, Mode.ZERO, "non-finite auto command replaced by zero")
+        assert self._auto is not None
+        return self._clipped(*self._auto, Mode.AUTO, "")
+
+    def _clipped(self, speed: float, yaw_rate: float, mode: Mode, reason: str) -> MotorOutput:
+        lim = self.limits
+        s = min(max(speed, -lim.max_speed_mps), lim.max_speed_mps)
+        w = min(max(yaw_rate, -lim.max_yaw_rate_rps), lim.max_yaw_rate_rps)
+        limited = (s != speed) or (w != yaw_rate)
+        if limited:
+            reason = (reason + "; " if reason else "") + "clipped to limits"
+        return MotorOutput(s, w, mode, reason, limited)
+
+
+class ArbiterNode(Node):
+    """Bus adapter around :class:`Arbiter`.
+
+    Checks at ``check_hz`` on the node clock and publishes `cmd/motors` every 1/``rate_hz`` s,
+    and at once on a mode change or an e-stop. ``run_timer=False`` leaves the stepping to the
+    caller (lockstep simulation and tests call :meth:`step`).
+    """
+
+    def __init__(self, bus: Bus | None = None, clock: Clock | None = None, *,
+                 limits: ArbiterLimits | None = None, watchdog_s: float = 0.3,
+                 manual_hold_s: float = 0.5, rate_hz: float = 15.0, check_hz: float = 60.0,
+                 run_timer: bool = True, name: str = "arbiter") -> None:
+        if not (rate_hz > 0 and check_hz >= rate_hz):
+            raise ArbiterError(f"need rate_hz > 0 and check_hz >= rate_hz, got {rate_hz}, {check_hz}")
+        super().__init__(name, bus, clock)
+        self.core = Arbiter(limits, watchdog_s, manual_hold_s)
+        self.period_ns = nanoseconds(1.0 / rate_hz)
+        self._lock = threading.Condition()
+        self._last_pub_ns: int | None = None
+        self._last_mode: Mode | None = None
+        self._received: dict[str, int] = {"cmd/auto": 0, "cmd/manual": 0, "cmd/estop": 0}
+        self.steps = 0
+        self.publisher("cmd/motors")
+        self.subscribe("cmd/auto", self._on_auto)
+        self.subscribe("cmd/manual", self._on_manual)
+        self.subscribe("cmd/estop", self._on_estop)
+        if run_timer:
+            self.every(1.0 / check_hz, self.step, name="arbiter")
+
+    # --- inputs (Zenoh threads) ----------------------------------------------------------
+    def _on_auto(self, r: Received) -> None:
+        with self._lock:
+            self.core.on_auto(r.msg, self.clock.now_ns())
+            self._count("cmd/auto")
+
+    def _on_manual(self, r: Received) -> None:
+        with self._lock:
+            self.core.on_manual(r.msg, self.clock.now_ns())
+            self._count("cmd/manual")
+
+    def _on_estop(self, r: Received) -> None:
+        with self._lock:
+            self.core.on_estop(r.msg.engaged, r.msg.reason)
+            self._count("cmd/estop")
+        self.step()  # an e-stop goes out now, not at the next period
+
+    def _count(self, name: str) -> None:
+        self._received[name] += 1
+        self._lock.notify_all()
+
+    def wait_received(self, name: str, count: int, timeout_s: float = 5.0) -> bool:
+        """Block until ``count`` messages of input ``name`` have been applied (lockstep, tests)."""
+        with self._lock:
+            return self._lock.wait_for(lambda: self._received[name] >= count, timeout_s)
+
+    def wait_steps(self, count: int, timeout_s: float = 5.0) -> bool:
+        """Block until :meth:`step` has run ``count`` times in total."""
+        with self._lock:
+            return self._lock.wait_for(lambda: self.steps >= count, timeout_s)
+
+    # --- output --------------------------------------------------------------------------
+    def step(self) -> MotorOutput:
+        """Evaluate now; publish when a period has passed or the mode changed."""
+        with self._lock:
+            now_ns = self.clock.now_ns()
+            out = self.core.output(now_ns)
+            due = (self._last_pub_ns is None or now_ns - self._last_pub_ns >= self.period_ns
+                   or out.mode != self._last_mode)
+            if due:
+                msg = m.MotorCommand(speed_mps=out.speed_mps, yaw_rate_rps=out.yaw_rate_rps,
+                                     mode=int(out.mode), reason=out.reason, limited=out.limited)
+                msg.timestamp.FromNanoseconds(now_ns)
+                self.publish("cmd/motors", msg, stamp_ns=now_ns)
+                self._last_pub_ns = now_ns
+                self._last_mode = out.mode
+            self.steps += 1
+            self._lock.notify_all()
+            return out
+
+
+def run(bus: Bus | None = None, clock: Clock | None = None, **settings) -> None:
+    """`sk8o node arbiter`: run the arbiter until SIGINT/SIGTERM."""
+    ArbiterNode(bus, clock, **settings).spin()
