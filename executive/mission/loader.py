@@ -45,7 +45,9 @@ class Unbound:
 
 @dataclass
 class _Binding:
-    param: Param
+    """A parameter in scope; param None and value _INVALID when its declaration had an error."""
+
+    param: Param | None
     value: Any
     pos: Pos
 
@@ -150,7 +152,7 @@ class _Checker:
         if tree is None or header is None:
             return None
         name, description, world = header
-        parameters = {key: binding.value for key, binding in self.globals.items()}
+        parameters = {key: binding.value for key, binding in self.globals.items() if binding.param}
         return Mission(name=name, description=description, world=world, parameters=parameters, tree=tree,
                        file=self.file, subtrees=tuple(self.subtrees))
 
@@ -201,8 +203,8 @@ class _Checker:
                 self.error(key_pos, f"parameter name '{name}' is a node kind; choose another name", key=name)
                 continue
             binding = self.declaration(name, key_pos, decl, need_default)
-            if binding is not None:
-                bindings[name] = binding
+            # A failed declaration stays known, so references to it do not add "unknown reference" noise.
+            bindings[name] = binding if binding is not None else _Binding(None, _INVALID, key_pos)
         return bindings
 
     def declaration(self, name: str, key_pos: Pos, decl: YValue, need_default: bool) -> _Binding | None:
@@ -275,6 +277,8 @@ class _Checker:
             self.error(pos, override.problem, expected="--set name=value or --set name.field=value")
             return
         binding = self.globals.get(override.path[0])
+        if binding is not None and binding.param is None:
+            return  # its declaration error is already reported
         if binding is None:
             self.error(pos, f"--set {override.text}: the mission has no parameter '{override.path[0]}'",
                        key=override.path[0], expected=", ".join(self.globals) or "no parameters",
@@ -355,6 +359,8 @@ class _Checker:
         if isinstance(value, YMap):
             result = {key: self.resolve(item, scope) for key, _, item in value.items()}
             return _INVALID if any(item is _INVALID for item in result.values()) else result
+        if value.rejected:
+            return _INVALID
         raw = value.value
         if not isinstance(raw, str) or not raw.startswith("$"):
             return raw
@@ -373,6 +379,8 @@ class _Checker:
                        suggestion=("$" + nearest(name, scope)) if nearest(name, scope) else None)
             return _INVALID
         current = binding.value
+        if current is _INVALID:
+            return _INVALID  # the declaration's error is already reported
         for part in fields:
             if isinstance(current, Unbound):
                 kind = current.param.type
@@ -418,6 +426,8 @@ class _Checker:
             self.error(value.pos, f"expected a tree node, got {got}",
                        expected="a skill, composite, decorator or subtree name, e.g. 'sequence: [...]'")
             return None
+        if isinstance(body, YScalar) and body.rejected:
+            return None  # its error is already reported
         if kind in KINDS:
             return self.builtin(KINDS[kind], body, pos, scope, stack)
         if kind in SKILLS:
@@ -483,8 +493,9 @@ class _Checker:
                       and (key == param.stem or key.rsplit("_", 1)[0] == param.stem)]
         if stem_match:
             param = stem_match[0]
-            unit = _unit_of(key)
-            said = f" in {unit}" if unit else " without a unit"
+            suffix = key[len(param.stem) + 1:]
+            unit = _SUFFIX_TO_UNIT.get("_" + suffix, "")
+            said = f" in {unit}" if unit else f" in '{suffix}'" if suffix else " without a unit"
             self.error(pos, f"wrong unit: '{key}' gives {param.stem}{said}, but {owner} takes it in "
                        f"{param.unit} as '{param.name}'", key=key,
                        expected=f"{param.name}: {param.describe()}", suggestion=param.name)
@@ -635,7 +646,7 @@ class _Checker:
                            expected=", ".join(subtree.params) or "no arguments ({})")
                 return None
         name = self.display_name(body, subtree.name)
-        specs = [binding.param for binding in subtree.params.values()]
+        specs = [binding.param for binding in subtree.params.values() if binding.param is not None]
         args = self.params(f"subtree {subtree.name}", specs, body, pos, scope)
         if args is None or subtree.tree is None:
             return None
@@ -643,10 +654,36 @@ class _Checker:
         for key, binding in subtree.params.items():
             value = args.get(key, binding.value)
             inner[key] = _Binding(binding.param, value, pos)
+        first_new = len(self.errors)
         root = self.node(subtree.tree, inner, (*stack, subtree.name))
+        for index in range(first_new, len(self.errors)):
+            self.errors[index] = _called_from(self.errors[index], subtree.name, pos)
         if root is None:
             return None
         return NodeSpec(subtree.name, "subtree", name, args, (root,), pos.file, pos.line, pos.column)
+
+
+def _called_from(error: MissionError, subtree: str, call: Pos) -> MissionError:
+    """The error, noting the call whose arguments led to it (errors inside a subtree body)."""
+    if (error.line, error.column) == (call.line, call.column) or "(in subtree " in error.message \
+            or error.message.startswith("recursive subtree"):
+        return error
+    return MissionError(error.file, error.line, error.column,
+                        f"{error.message} (in subtree {subtree} called at line {call.line})",
+                        key=error.key, expected=error.expected, suggestion=error.suggestion)
+
+
+def _unique(errors: Sequence[MissionError]) -> list[MissionError]:
+    """One error per place and key, the first reported: a subtree body checked on its own and again for
+    each call would otherwise say the same thing several times."""
+    seen: set[tuple[str, int, int, str | None]] = set()
+    result = []
+    for error in errors:
+        place = (error.file, error.line, error.column, error.key)
+        if place not in seen:
+            seen.add(place)
+            result.append(error)
+    return result
 
 
 def _show(value: Any) -> str:
@@ -672,7 +709,7 @@ def load_mission_text(text: str, file: str = "<mission>", overrides: Sequence[st
     parsed = [parse_override(item, index) for index, item in enumerate(overrides)]
     mission = checker.document(root, parsed) if root is not None else None
     if checker.errors:
-        raise MissionErrors(checker.errors)
+        raise MissionErrors(_unique(checker.errors))
     if mission is None:  # defensive: a failed build always records why
         raise MissionErrors([MissionError(file, 1, 1, "the mission could not be loaded")])
     return mission

@@ -35,8 +35,11 @@ class Pos:
 
 @dataclass
 class YScalar:
+    """A scalar; `rejected` marks one whose error is already reported (a forbidden tag)."""
+
     value: Any
     pos: Pos
+    rejected: bool = False
 
 
 @dataclass
@@ -88,34 +91,38 @@ class _Converter:
         pos = _pos(self.file, node)
         if id(node) in path or len(path) > _MAX_DEPTH:
             self.error(pos, "an alias refers to itself (recursive YAML anchor)")
-            return YScalar(None, pos)
+            return YScalar(None, pos, rejected=True)
         inner = path + (id(node),)
         if isinstance(node, ScalarNode):
             return self.scalar(node, pos)
         if isinstance(node, SequenceNode):
-            self.check_tag(node, _CORE + "seq", pos)
+            if not self.tag_ok(node, _CORE + "seq", pos):
+                return YScalar(None, pos, rejected=True)
             return YSeq([self.convert(child, inner) for child in node.value], pos)
         if isinstance(node, MappingNode):
-            self.check_tag(node, _CORE + "map", pos)
+            if not self.tag_ok(node, _CORE + "map", pos):
+                return YScalar(None, pos, rejected=True)
             return self.mapping(node, pos, inner)
         self.error(pos, f"unsupported YAML node {type(node).__name__}")
-        return YScalar(None, pos)
+        return YScalar(None, pos, rejected=True)
 
-    def check_tag(self, node: Node, expected: str, pos: Pos) -> None:
-        if node.tag != expected:
-            self.error(pos, f"YAML tag {_short_tag(node.tag)!r} is not allowed in a mission file",
-                       expected="plain YAML values (numbers, strings, true/false, lists, mappings)")
+    def tag_ok(self, node: Node, expected: str, pos: Pos) -> bool:
+        if node.tag == expected:
+            return True
+        self.error(pos, f"YAML tag {_short_tag(node.tag)!r} is not allowed in a mission file",
+                   expected="plain YAML values (numbers, strings, true/false, lists, mappings)")
+        return False
 
     def scalar(self, node: ScalarNode, pos: Pos) -> YScalar:
         if node.tag not in _SCALAR_TAGS:
             self.error(pos, f"YAML tag {_short_tag(node.tag)!r} is not allowed in a mission file",
                        expected="plain YAML values (numbers, strings, true/false, lists, mappings)")
-            return YScalar(None, pos)
+            return YScalar(None, pos, rejected=True)
         try:
             return YScalar(self.yaml.constructor.construct_object(node, deep=True), pos)
         except (YAMLError, ValueError) as exc:
             self.error(pos, f"cannot read the value {node.value!r}: {exc}")
-            return YScalar(None, pos)
+            return YScalar(None, pos, rejected=True)
 
     def mapping(self, node: MappingNode, pos: Pos, path: tuple[int, ...]) -> YMap:
         result = YMap({}, {}, pos)
@@ -153,7 +160,11 @@ def read_yaml(text: str, file: str) -> tuple[YValue | None, list[MissionError]]:
         mark = exc.problem_mark or exc.context_mark
         line, column = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
         problem = exc.problem or "invalid YAML"
-        context = f" ({exc.context})" if exc.context else ""
+        context = ""
+        if exc.context:
+            started = exc.context_mark
+            at = f" started at line {started.line + 1}" if started is not None and started is not mark else ""
+            context = f" ({exc.context}{at})"
         return None, [MissionError(file, line, column, f"YAML syntax error: {problem}{context}")]
     except YAMLError as exc:
         return None, [MissionError(file, 1, 1, f"YAML error: {exc}")]

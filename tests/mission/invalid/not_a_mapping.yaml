@@ -1,0 +1,3 @@
+# expect: 2:1: a mission file must be a mapping
+- mission
+- tree
