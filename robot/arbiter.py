@@ -20,7 +20,7 @@ import threading
 from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
-from bus.clock import Clock, nanoseconds
+from bus.clock import Clock, SimClock, nanoseconds
 from bus.node import Bus, Node, Received
 from bus_schemas import sk8o_msgs_pb2 as m
 
@@ -235,6 +235,13 @@ class ArbiterNode(Node):
             self.steps += 1
             self._lock.notify_all()
             return out
+
+    def close(self) -> None:
+        """Stop the timer at once; a simulated clock's waiters are woken so close never lags."""
+        self.stop_event.set()
+        if isinstance(self.clock, SimClock):
+            self.clock.advance_s(0.0)
+        super().close()
 
 
 def run(bus: Bus | None = None, clock: Clock | None = None, **settings) -> None:
