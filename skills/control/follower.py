@@ -104,6 +104,7 @@ class CarrotFollower:
         self._speed_mps = 0.0
         self._yaw_rate_rps = 0.0
         self._done = False
+        self._fresh = True
 
     def update(self, pose_xy_yaw: tuple[float, float, float], path_xy: np.ndarray,
                dt_s: float) -> Command:
@@ -117,8 +118,11 @@ class CarrotFollower:
         p = self.params
         here = np.array([x, y])
 
-        window_from = self._s_m
-        projection = path.project(here, window_from, window_from + p.progress_window_m)
+        if self._fresh:  # first look at this path: the robot may be anywhere along it
+            projection = path.project(here)
+            self._fresh = False
+        else:
+            projection = path.project(here, self._s_m, self._s_m + p.progress_window_m)
         self._s_m = max(self._s_m, projection.s_m)
         remaining_m = max(path.length_m - self._s_m, 0.0)
         to_end_m = float(np.linalg.norm(path.end - here))
@@ -155,6 +159,7 @@ class CarrotFollower:
             self._path_key = key
             self._s_m = 0.0
             self._done = False
+            self._fresh = True
         assert self._path is not None
         return self._path
 

@@ -57,8 +57,13 @@ class Polyline:
             return self.starts[k].copy()
         return self.starts[k] + self.deltas[k] * ((s - self.s_start[k]) / self.seg_len[k])
 
-    def project(self, xy: np.ndarray, s_min_m: float = 0.0, s_max_m: float = np.inf) -> Projection:
-        """Nearest path point whose arc length lies in [s_min_m, s_max_m]."""
+    def project(self, xy: np.ndarray, s_min_m: float = 0.0, s_max_m: float = np.inf,
+                tie_m: float = 1e-3) -> Projection:
+        """Nearest path point whose arc length lies in [s_min_m, s_max_m].
+
+        Points within ``tie_m`` of the nearest distance count as equally near and the earliest
+        wins, so a closed loop starts at its beginning, not at its end.
+        """
         p = np.asarray(xy, dtype=float)
         length_sq = np.maximum(self.seg_len**2, 1e-18)
         t = np.einsum("ij,ij->i", p - self.starts, self.deltas) / length_sq
@@ -73,7 +78,7 @@ class Polyline:
         feet = self.starts + t[:, None] * self.deltas
         dist = np.linalg.norm(feet - p, axis=1)
         dist[~usable] = np.inf
-        k = int(np.argmin(dist))
+        k = int(np.flatnonzero(dist <= dist.min() + tie_m)[0])
         d = self.deltas[k]
         rel = p - feet[k]
         side = np.sign(d[0] * rel[1] - d[1] * rel[0]) if self.seg_len[k] > 0 else 1.0
