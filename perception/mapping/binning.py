@@ -24,8 +24,10 @@ class BandConfig:
     band_min_m: float = 0.05  # points between band_min and band_max above the floor are obstacles
     band_max_m: float = 1.0
     floor_tolerance_m: float = 0.15  # points down to this far below the floor still show floor
-    mark_max_m: float = 5.0  # obstacles further (optical depth) than this are not marked ...
-    clear_max_m: float = 6.0  # ... and nothing further than this is used at all
+    mark_max_m: float = 3.5  # obstacles further (optical depth) than this are not marked: the D455's
+    # depth error grows with distance squared and passes half a cell (5 cm) near 3.2 m ...
+    clear_max_m: float = 5.0  # ... and nothing further than this is used at all (floor points beyond the
+    # marking range still clear the cells in front of them)
 
     def __post_init__(self) -> None:
         if not self.band_min_m < self.band_max_m:
@@ -61,9 +63,15 @@ class ProjectedFrame:
     depth_mm: np.ndarray  # strided view of the input
 
 
-def project_depth(depth_mm: np.ndarray, rays: RayTable, T_map_camera: np.ndarray) -> ProjectedFrame:
-    """Map-frame x, y, z of every sampled pixel (invalid pixels land on the camera centre)."""
-    d = rays.sample(depth_mm)
+def project_depth(depth_mm: np.ndarray, rays: RayTable, T_map_camera: np.ndarray,
+                  already_sampled: bool = False) -> ProjectedFrame:
+    """Map-frame x, y, z of every sampled pixel (invalid pixels land on the camera centre).
+
+    ``already_sampled``: ``depth_mm`` is ``rays.sample(...)`` of a frame (e.g. after filtering).
+    """
+    d = depth_mm if already_sampled else rays.sample(depth_mm)
+    if d.shape != rays.shape:
+        raise ValueError(f"sampled depth {d.shape} does not match the ray table {rays.shape}")
     R = T_map_camera[:3, :3]
     t = T_map_camera[:3, 3]
     coords = []

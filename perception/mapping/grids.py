@@ -138,6 +138,7 @@ class LogOddsConfig:
     clamp_min: float = LOGODDS_MIN
     clamp_max: float = LOGODDS_MAX
     samples_per_cell: float = 2.5
+    stop_above: float | None = None  # cells already this certain also stop rays (None: only this frame's hits)
 
 
 class LogOddsGrid(GrowingGrid):
@@ -158,12 +159,13 @@ class LogOddsGrid(GrowingGrid):
         c = self.config
         rows, cols = self.window_slice(bins)
         hit = bins.band_points >= c.min_points
+        window = self.layer("log_odds")[rows, cols]
+        stop = hit if c.stop_above is None else hit | (window > c.stop_above)
         rays = select_rays(np.flatnonzero(bins.seen), hit.shape[1], bins.camera_rc)
-        free = cast_free(hit, rays, bins.camera_rc, c.samples_per_cell)
+        free = cast_free(stop, rays, bins.camera_rc, c.samples_per_cell)
         delta = np.where(hit, np.minimum(bins.band_points * np.float32(c.hit_logodds / c.points_per_hit),
                                          np.float32(c.max_hit_logodds)), np.float32(0.0))
         delta[free & ~hit] = c.miss_logodds
-        window = self.layer("log_odds")[rows, cols]
         window += delta
         np.clip(window, c.clamp_min, c.clamp_max, out=window)
         return {"rays": float(len(rays)), "free_cells": float(free.sum()), "hit_cells": float(hit.sum())}

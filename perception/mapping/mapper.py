@@ -14,6 +14,7 @@ import numpy as np
 
 from bus.camera import Intrinsics, RgbdFrame
 from bus.gridmap import GridGeometry
+from perception.depth_filter import remove_speckles
 from perception.floor import FloorEstimate
 from perception.mapping.binning import BandConfig, bin_projected, project_depth
 from perception.mapping.grids import CountConfig, CountGrid, GrowingGrid, LogOddsConfig, LogOddsGrid
@@ -36,6 +37,10 @@ class MapperConfig:
     count: CountConfig = field(default_factory=CountConfig)
     grow_step_m: float = 5.0
     max_size_m: float = 200.0
+    # Drop small islands of inconsistent depth (shiny surfaces) before mapping. Off by default:
+    # it costs about as much as the rest of the update at stride 1 (see benchmarks/mapping.py).
+    speckle_filter: bool = False
+    speckle_max_px: int = 40  # at full resolution; scaled by 1/stride^2
 
     def __post_init__(self) -> None:
         if self.method not in METHODS:
@@ -104,14 +109,20 @@ class Mapper:
         if self.grid.ensure_covers(cam_x - reach_m, cam_y - reach_m, cam_x + reach_m, cam_y + reach_m):
             self.stats.grid_growths += 1
         window, row0, col0 = self._window(cam_x, cam_y, reach_m)
-        projected = project_depth(frame.depth_mm, rays, T_map_camera)
+        depth = rays.sample(frame.depth_mm)
+        timings = {}
+        if self.config.speckle_filter:
+            depth = remove_speckles(np.ascontiguousarray(depth),
+                                    max(1, self.config.speckle_max_px // (self.config.stride ** 2)))
+            timings["speckle_ms"] = (time.perf_counter() - t0) * 1e3
+        projected = project_depth(depth, rays, T_map_camera, already_sampled=True)
         t1 = time.perf_counter()
         bins = bin_projected(projected, window, row0, col0, (cam_x, cam_y), band, self.config.stride)
         t2 = time.perf_counter()
         counts = self.grid.integrate(bins)
         t3 = time.perf_counter()
-        timings = {"project_ms": (t1 - t0) * 1e3, "bin_ms": (t2 - t1) * 1e3,
-                   "update_ms": (t3 - t2) * 1e3, "total_ms": (t3 - t0) * 1e3}
+        timings["project_ms"] = (t1 - t0) * 1e3 - timings.get("speckle_ms", 0.0)
+        timings.update(bin_ms=(t2 - t1) * 1e3, update_ms=(t3 - t2) * 1e3, total_ms=(t3 - t0) * 1e3)
         self.stats.frames += 1
         self.stats.last_ms = timings
         self.stats.last_counts = counts
