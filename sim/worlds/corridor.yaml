@@ -7,7 +7,7 @@ seed: 11
 start: {x: 1.0, y: 1.0, yaw_deg: 0}
 goals:
   corridor_end: [13.0, 1.0]
-  room: [7.0, 4.5]
+  room: [6.6, 3.4]
   door: [6.95, 1.4]
 walls:
   - {name: corridor_south, points: [[0, 0], [14, 0]], height_m: 2.5, texture: poster}
