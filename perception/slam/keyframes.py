@@ -1,0 +1,75 @@
+"""Keyframes and the database used for relocalisation and loop detection.
+
+A keyframe keeps its map points in its own camera frame, so moving the keyframe (pose-graph
+correction) moves its points with it: nothing else has to be rewritten after a loop closes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from perception.slam.features import FrameFeatures
+
+
+@dataclass
+class Keyframe:
+    index: int
+    stamp_s: float
+    T_map_kf: np.ndarray
+    uv_px: np.ndarray  # (M, 2) keypoints that have depth
+    descriptors: np.ndarray  # (M, 32)
+    points_kf_m: np.ndarray  # (M, 3) in the keyframe's camera frame
+
+    @classmethod
+    def from_features(cls, index: int, stamp_s: float, T_map_kf: np.ndarray,
+                      features: FrameFeatures) -> "Keyframe":
+        keep = features.has_depth
+        return cls(index, stamp_s, T_map_kf.copy(), features.uv_px[keep],
+                   features.descriptors[keep], features.points_camera_m[keep])
+
+    def points_map_m(self) -> np.ndarray:
+        return self.points_kf_m @ self.T_map_kf[:3, :3].T + self.T_map_kf[:3, 3]
+
+
+@dataclass
+class KeyframeDatabase:
+    """All keyframes of the map, plus a stacked sample of their descriptors for similarity votes."""
+
+    sample_per_keyframe: int = 300
+    keyframes: list[Keyframe] = field(default_factory=list)
+    _sample_desc: list[np.ndarray] = field(default_factory=list)
+    _stack: np.ndarray | None = None
+    _owner: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self.keyframes)
+
+    def add(self, keyframe: Keyframe) -> None:
+        if keyframe.index != len(self.keyframes):
+            raise ValueError(f"keyframe index {keyframe.index} out of order ({len(self.keyframes)} held)")
+        self.keyframes.append(keyframe)
+        n = keyframe.descriptors.shape[0]
+        step = max(1, n // self.sample_per_keyframe)
+        self._sample_desc.append(keyframe.descriptors[::step][: self.sample_per_keyframe])
+        self._stack = None
+
+    def clear(self) -> None:
+        self.keyframes.clear()
+        self._sample_desc.clear()
+        self._stack = None
+
+    def similarity_votes(self, descriptors: np.ndarray, max_distance: int = 40) -> np.ndarray:
+        """Per keyframe, how many of the query descriptors find a close twin among its sample."""
+        if not self.keyframes or descriptors.shape[0] == 0:
+            return np.zeros(len(self.keyframes), dtype=np.int64)
+        if self._stack is None:
+            self._stack = np.vstack(self._sample_desc)
+            self._owner = np.concatenate([np.full(d.shape[0], k) for k, d in enumerate(self._sample_desc)])
+        matcher = cv2.BFMatcher(cv2.NORM_HAMMING, crossCheck=False)
+        matches = matcher.match(descriptors, self._stack)
+        train = np.array([m.trainIdx for m in matches if m.distance <= max_distance], dtype=np.int64)
+        return np.bincount(self._owner[train], minlength=len(self.keyframes)) if train.size else \
+            np.zeros(len(self.keyframes), dtype=np.int64)
