@@ -88,21 +88,38 @@ def project_depth(depth_mm: np.ndarray, rays: RayTable, T_map_camera: np.ndarray
 
 def bin_projected(frame: ProjectedFrame, window: GridGeometry, row0: int, col0: int,
                   camera_xy_m: tuple[float, float], band: BandConfig, stride: int) -> FrameBins:
-    """Count in-band and floor-level points per window cell."""
+    """Count in-band and floor-level points per window cell.
+
+    Precondition (the Mapper guarantees it): every point within ``band.clear_max_m`` of optical
+    depth lies inside ``window``. That lets the cell index be a float32 multiply and an int32
+    truncation, the same cells as ``GridGeometry.cell_of`` at a third of its cost (the hot path of
+    the whole chain; a test pins the two to each other).
+    """
     d = frame.depth_mm
     z = frame.z_m
     usable = (d > 0) & (d <= np.uint16(min(band.clear_max_m * 1000.0, 65535)))
     in_band = (z >= np.float32(band.band_min_m)) & (z <= np.float32(band.band_max_m))
     marking = usable & in_band & (d <= np.uint16(min(band.mark_max_m * 1000.0, 65535)))
     floor_level = usable & (z < np.float32(band.band_min_m)) & (z >= np.float32(-band.floor_tolerance_m))
-    row, col = window.cell_of(frame.x_m, frame.y_m)
-    inside = window.contains(row, col)
+    flat = _window_flat_index(frame.x_m, frame.y_m, window)
     n = window.width * window.height
-    flat = row * window.width + col
-    index = np.where(marking & inside, flat, np.where(floor_level & inside, flat + n, 2 * n))
+    index = np.where(marking, flat, np.where(floor_level, flat + np.int32(n), np.int32(2 * n)))
     counts = np.bincount(index.ravel(), minlength=2 * n + 1)
     band_points = counts[:n].astype(np.float32).reshape(window.shape) * np.float32(stride * stride)
     seen = (counts[:n] + counts[n:2 * n]).reshape(window.shape) > 0
     cam_row = (camera_xy_m[1] - window.origin_y_m) / window.cell_size_m
     cam_col = (camera_xy_m[0] - window.origin_x_m) / window.cell_size_m
     return FrameBins(window, row0, col0, band_points, seen, (cam_row, cam_col))
+
+
+def _window_flat_index(x_m: np.ndarray, y_m: np.ndarray, window: GridGeometry) -> np.ndarray:
+    """row * width + col of points known to lie inside ``window`` (int32)."""
+    inv_cell = np.float32(1.0 / window.cell_size_m)
+    col_f = x_m - np.float32(window.origin_x_m)
+    col_f *= inv_cell
+    row_f = y_m - np.float32(window.origin_y_m)
+    row_f *= inv_cell
+    flat = row_f.astype(np.int32)
+    flat *= np.int32(window.width)
+    flat += col_f.astype(np.int32)
+    return flat

@@ -69,3 +69,17 @@ def test_wrong_image_size_is_reported() -> None:
 def test_inverted_band_is_rejected() -> None:
     with pytest.raises(ValueError, match="min < max"):
         height_band_mask(np.zeros((1, 3), np.float32), 1.0, 0.5)
+
+
+def test_fast_window_index_agrees_with_grid_geometry() -> None:
+    from bus.gridmap import GridGeometry
+    from perception.mapping.binning import _window_flat_index
+
+    window = GridGeometry(0.1, 37, 23, -1.85, 0.35)
+    rng = np.random.default_rng(2)
+    x = rng.uniform(-1.85, -1.85 + 3.7 - 1e-4, 5000).astype(np.float32)
+    y = rng.uniform(0.35, 0.35 + 2.3 - 1e-4, 5000).astype(np.float32)
+    row, col = window.cell_of(x, y)
+    # float32 rounding may move a point lying within 1e-5 m of a cell edge to the neighbour
+    agree = _window_flat_index(x, y, window) == row * 37 + col
+    assert agree.mean() > 0.999
