@@ -2,7 +2,8 @@
 
 Editors (VS Code YAML, JetBrains) use it to autocomplete skill names and parameters and to show each
 parameter's unit, range and doc. The validator stays the authority: a schema cannot express references
-into declared parameters, subtree arguments or recursive subtrees.
+into declared parameters, subtree arguments or recursive subtrees, and since subtree names are the
+mission's own, a misspelt skill name looks like a subtree call to the schema (the validator catches it).
 """
 
 from __future__ import annotations
@@ -131,6 +132,8 @@ def mission_schema() -> dict[str, Any]:
              "description": "a skill with its default parameters"},
             *[{"$ref": f"#/$defs/{name}"} for name in builtin],
             {"$ref": "#/$defs/subtree_call"},
+            {"type": "string", "pattern": r"^[A-Za-z_][A-Za-z0-9_]*$", "not": {"enum": list(KINDS)},
+             "description": "a subtree called with its default arguments"},
         ]},
         "subtree_call": {
             "description": "a call of a subtree declared under 'subtrees', with its arguments",
