@@ -9,6 +9,7 @@ between are passable too, so no path cuts the corner of a blocked cell.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 import math
 
 import numpy as np
@@ -44,6 +45,20 @@ class GridGraph:
         return np.stack([nodes // self.padded_width - 1, nodes % self.padded_width - 1], axis=1)
 
 
+@lru_cache(maxsize=4)
+def _constant_arrays(n_nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """indptr, edge data and node ids for a graph of ``n_nodes``: the same for every grid of a size.
+
+    Read-only so a caller cannot change the cached copies by accident.
+    """
+    indptr = np.arange(0, 8 * n_nodes + 1, 8, dtype=np.int32)
+    ones = np.ones(8 * n_nodes)
+    ids = np.arange(n_nodes, dtype=np.int32).reshape(-1, 1)
+    for a in (indptr, ones, ids):
+        a.flags.writeable = False
+    return indptr, ones, ids
+
+
 def build_grid_graph(passable: np.ndarray) -> GridGraph:
     """Directed 8-connected graph over the passable cells (edge data = 1.0)."""
     if passable.ndim != 2:
@@ -55,18 +70,17 @@ def build_grid_graph(passable: np.ndarray) -> GridGraph:
         raise ValueError(f"grid of {n_nodes} cells is too large for 32-bit graph indices")
     padded = np.zeros((ph, pw), dtype=bool)
     padded[1:-1, 1:-1] = passable
-    # offsets[k, cell] = id step of move k from that cell, 0 where the move is not allowed.
-    offsets = np.zeros((8, ph, pw), dtype=np.int32)
+    indptr, ones, ids = _constant_arrays(n_nodes)
+    # indices[cell, k] = id of the cell move k reaches, or the cell itself where k is not allowed.
+    indices = np.zeros((ph, pw, 8), dtype=np.int32)
     for k, (d_row, d_col) in enumerate(MOVES_RC):
         allowed = passable & padded[1 + d_row:ph - 1 + d_row, 1 + d_col:pw - 1 + d_col]
         if d_row and d_col:  # diagonal: both side cells passable too (no corner cutting)
             allowed &= padded[1 + d_row:ph - 1 + d_row, 1:-1] & padded[1:-1, 1 + d_col:pw - 1 + d_col]
-        np.multiply(allowed, np.int32(d_row * pw + d_col), out=offsets[k, 1:-1, 1:-1])
-    offsets = offsets.reshape(8, n_nodes)
-    offsets += np.arange(n_nodes, dtype=np.int32)
-    indices = np.ascontiguousarray(offsets.T).ravel()
-    indptr = np.arange(0, 8 * n_nodes + 1, 8, dtype=np.int32)
-    graph = csr_array((np.ones(indices.size), indices, indptr), shape=(n_nodes, n_nodes))
+        np.multiply(allowed, np.int32(d_row * pw + d_col), out=indices[1:-1, 1:-1, k])
+    indices = indices.reshape(n_nodes, 8)
+    indices += ids
+    graph = csr_array((ones, indices.ravel(), indptr), shape=(n_nodes, n_nodes))
     return GridGraph(graph, pw, (height, width))
 
 
