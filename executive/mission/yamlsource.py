@@ -22,6 +22,8 @@ __all__ = ["Pos", "YMap", "YSeq", "YScalar", "YValue", "read_yaml", "plain"]
 _CORE = "tag:yaml.org,2002:"
 _SCALAR_TAGS = {_CORE + name for name in ("str", "int", "float", "bool", "null")}
 _MAX_DEPTH = 200
+_MAX_VALUES = 50_000
+"""Bounds on nesting and on values after alias expansion: a mission is small, an alias bomb is not."""
 
 
 @dataclass(frozen=True)
@@ -83,15 +85,23 @@ class _Converter:
         self.file = file
         self.yaml = yaml
         self.errors: list[MissionError] = []
+        self.count = 0
 
     def error(self, pos: Pos, message: str, **extra: Any) -> None:
         self.errors.append(MissionError(pos.file, pos.line, pos.column, message, **extra))
 
     def convert(self, node: Node, path: tuple[int, ...] = ()) -> YValue:
         pos = _pos(self.file, node)
-        if id(node) in path or len(path) > _MAX_DEPTH:
+        self.count += 1
+        if id(node) in path:
             self.error(pos, "an alias refers to itself (recursive YAML anchor)")
             return YScalar(None, pos, rejected=True)
+        if len(path) > _MAX_DEPTH:
+            self.error(pos, f"the document is nested deeper than {_MAX_DEPTH} levels")
+            raise _TooBig
+        if self.count > _MAX_VALUES:
+            self.error(pos, f"the document expands to more than {_MAX_VALUES} values (through aliases?)")
+            raise _TooBig
         inner = path + (id(node),)
         if isinstance(node, ScalarNode):
             return self.scalar(node, pos)
@@ -128,14 +138,14 @@ class _Converter:
         result = YMap({}, {}, pos)
         for key_node, value_node in node.value:
             key_pos = _pos(self.file, key_node)
+            if isinstance(key_node, ScalarNode) and (key_node.tag == _CORE + "merge" or key_node.value == "<<"):
+                self.error(key_pos, "YAML merge keys (<<) are not supported in a mission file; "
+                           "use subtrees to share structure", key="<<")
+                continue
             if not isinstance(key_node, ScalarNode) or key_node.tag not in _SCALAR_TAGS:
                 self.error(key_pos, "a mapping key must be a plain name")
                 continue
             key = str(key_node.value)
-            if key == "<<" or key_node.tag == _CORE + "merge":
-                self.error(key_pos, "YAML merge keys (<<) are not supported in a mission file; "
-                           "use subtrees to share structure", key="<<")
-                continue
             value = self.convert(value_node, path)
             if key in result.values:
                 first = result.keys[key]
@@ -147,6 +157,10 @@ class _Converter:
         return result
 
 
+class _TooBig(Exception):
+    """Stops converting a document that is too deep or too large; its error is already recorded."""
+
+
 def _short_tag(tag: str) -> str:
     return "!!" + tag[len(_CORE):] if tag.startswith(_CORE) else tag
 
@@ -156,6 +170,8 @@ def read_yaml(text: str, file: str) -> tuple[YValue | None, list[MissionError]]:
     yaml = YAML(typ="safe", pure=True)
     try:
         nodes = list(yaml.compose_all(io.StringIO(text)))
+    except RecursionError:
+        return None, [MissionError(file, 1, 1, "the document is nested too deeply to read")]
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, column = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
@@ -173,7 +189,10 @@ def read_yaml(text: str, file: str) -> tuple[YValue | None, list[MissionError]]:
         return None, [MissionError(file, 1, 1, "the file is empty",
                                    expected="a mapping with the keys mission, parameters, subtrees, tree")]
     converter = _Converter(file, yaml)
-    document = converter.convert(nodes[0])
+    try:
+        document = converter.convert(nodes[0])
+    except _TooBig:
+        return None, converter.errors
     for extra in nodes[1:]:
         pos = _pos(file, extra)
         converter.error(pos, "a mission file holds one YAML document; remove the extra '---' document")
