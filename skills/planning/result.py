@@ -8,7 +8,7 @@ import numpy as np
 
 # Which pass of the two-pass search found the path (thesis: known-free first, then not-obstacle).
 PASS_KNOWN_FREE = "known_free"
-PASS_NOT_BLOCKED = "not_blocked"
+PASS_NOT_OBSTACLE = "not_obstacle"
 
 
 class PlanningError(ValueError):

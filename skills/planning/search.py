@@ -15,7 +15,7 @@ from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
 from bus.gridmap import OutsideGridError
 from skills.planning.graph import STEP_CELLS, GridGraph, build_grid_graph, walk_predecessors
-from skills.planning.result import PASS_KNOWN_FREE, PASS_NOT_BLOCKED, PlanningError, PlanResult
+from skills.planning.result import PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, PlanningError, PlanResult
 
 
 def _check_request(blocked: np.ndarray, known_free: np.ndarray | None,
@@ -48,7 +48,7 @@ def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
         first[start_rc] = True
         first[goal_rc] = True
         yield PASS_KNOWN_FREE, first
-    yield PASS_NOT_BLOCKED, not_blocked
+    yield PASS_NOT_OBSTACLE, not_blocked
 
 
 def _blocked_endpoint(blocked: np.ndarray, start_rc, goal_rc, planner: str) -> PlanResult | None:

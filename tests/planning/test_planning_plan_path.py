@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, OutsideGridError
-from skills.planning import PASS_NOT_BLOCKED, PlanningError, inflate, plan_path, segments_clear
+from skills.planning import PASS_NOT_OBSTACLE, PlanningError, inflate, plan_path, segments_clear
 
 GEOMETRY = GridGeometry.centred(6.0, 6.0, 0.1)
 
@@ -71,9 +71,19 @@ def test_goal_outside_grid_raises_outside_grid_error():
 def test_unknown_map_is_planned_through_in_second_pass():
     grid = np.zeros(GEOMETRY.shape, dtype=np.float32)  # all unknown
     result = plan_path(grid, GEOMETRY, (0.0, 0.0), (1.0, 1.0))
-    assert result.ok and result.pass_used == PASS_NOT_BLOCKED
+    assert result.ok and result.pass_used == PASS_NOT_OBSTACLE
 
 
 def test_unknown_planner_name_is_rejected():
     with pytest.raises(PlanningError, match="planner must be one of"):
         plan_path(free_room(), GEOMETRY, (0.0, 0.0), (1.0, 1.0), planner="rrt")
+
+
+def test_plan_round_trips_through_the_plan_path_message():
+    from skills.planning import msg_to_path, plan_to_msg
+
+    result = plan_path(free_room(), GEOMETRY, (-2.0, -1.0), (2.0, 1.5))
+    msg = plan_to_msg(result, (-2.0, -1.0), (2.0, 1.5), stamp_ns=123, plan_id=4, trigger="initial")
+    again = type(msg).FromString(msg.SerializeToString())
+    assert np.array_equal(msg_to_path(again), result.path_xy)
+    assert (again.ok, again.planner, again.search_pass, again.plan_id) == (True, "bfs", "known_free", 4)

@@ -44,7 +44,7 @@ def test_every_found_path_is_connected_and_never_touches_a_blocked_cell(case):
         moves = (cells[1:] - cells[:-1])[diagonal]
         assert not blocked[corners[:, 0] + moves[:, 0], corners[:, 1]].any()
         assert not blocked[corners[:, 0], corners[:, 1] + moves[:, 1]].any()
-        if planner is plan_bfs and result.pass_used == "not_blocked":
+        if planner is plan_bfs and result.pass_used == "not_obstacle":
             assert len(cells) - 1 == expected_moves
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from bus.gridmap import OutsideGridError
-from skills.planning import (PASS_KNOWN_FREE, PASS_NOT_BLOCKED, octile_cells, path_length_cells,
+from skills.planning import (PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, octile_cells, path_length_cells,
                              plan_astar, plan_bfs)
 
 
@@ -56,7 +56,7 @@ def assert_valid_path(cells: np.ndarray, blocked: np.ndarray, start, goal) -> No
 def test_bfs_on_serpentine_maze_takes_the_fewest_moves():
     start, goal = (0, 0), (6, 0)
     result = plan_bfs(SERPENTINE, None, start, goal)
-    assert result.ok and result.pass_used == PASS_NOT_BLOCKED
+    assert result.ok and result.pass_used == PASS_NOT_OBSTACLE
     assert_valid_path(result.cells, SERPENTINE, start, goal)
     assert len(result.cells) - 1 == reference_moves(SERPENTINE, start, goal)
 
@@ -97,7 +97,7 @@ def test_goal_reachable_only_through_unknown_cells_is_found_in_second_pass():
     known_free[:, 3:6] = False
     result = plan_bfs(blocked, known_free, (2, 0), (2, 8))
     assert result.ok
-    assert result.pass_used == PASS_NOT_BLOCKED
+    assert result.pass_used == PASS_NOT_OBSTACLE
     assert_valid_path(result.cells, blocked, (2, 0), (2, 8))
 
 
