@@ -19,37 +19,35 @@ def segments_clear(blocked: np.ndarray, a_rc: np.ndarray, b_rc: np.ndarray) -> n
     """For segments from cell centre a_rc to each b_rc (M, 2): True where no blocked cell is touched."""
     a = np.asarray(a_rc, dtype=float).reshape(1, 2)
     b = np.asarray(b_rc, dtype=float).reshape(-1, 2)
-    m = b.shape[0]
-    span = np.abs(b - a).max(axis=1).astype(np.int64)
-    n_max = int(span.max()) if m else 0
-    # Boundary k + 0.5 crossings along each axis: at most span + 1 per axis per segment.
-    k = np.arange(n_max + 1)
-    params = []
-    for axis in (0, 1):
-        d = b[:, axis] - a[0, axis]
-        lo = np.minimum(a[0, axis], b[:, axis])
-        bounds = np.floor(lo)[:, None] + 0.5 + k[None, :]  # (M, n_max + 1)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (bounds - a[0, axis]) / d[:, None]
-        valid = (t > 0.0) & (t < 1.0) & (d[:, None] != 0.0)
-        params.append(np.where(valid, t, np.nan))
-    t = np.concatenate(params, axis=1)  # (M, P) crossing parameters, NaN = none
-    ok = np.ones(m, dtype=bool)
     height, width = blocked.shape
-    points = a[None, :, :] + t[:, :, None] * (b - a)[:, None, :]  # (M, P, 2)
-    has = ~np.isnan(t)
-    points = np.where(has[..., None], points, 0.0)
-    for dr in (-_EPS, _EPS):
-        for dc in (-_EPS, _EPS):
-            r = np.floor(points[..., 0] + 0.5 + dr).astype(np.int64, copy=False)
-            c = np.floor(points[..., 1] + 0.5 + dc).astype(np.int64, copy=False)
-            inside = has & (r >= 0) & (r < height) & (c >= 0) & (c < width)
-            hit = np.zeros(t.shape, dtype=bool)
-            hit[inside] = blocked[r[inside], c[inside]]
-            hit |= has & ~((r >= 0) & (r < height) & (c >= 0) & (c < width))
-            ok &= ~hit.any(axis=1)
-    end_r, end_c = b[:, 0].astype(np.int64), b[:, 1].astype(np.int64)
-    ok &= ~blocked[end_r, end_c]
+    ok = ~blocked[b[:, 0].astype(np.int64), b[:, 1].astype(np.int64)]
+    ok &= not blocked[int(a[0, 0]), int(a[0, 1])]
+    if b.shape[0] == 0:
+        return ok
+    d = b - a  # (M, 2)
+    n_max = int(np.abs(d).max())
+    # Parameters t in (0, 1) where each segment crosses a cell boundary (k + 0.5) on either axis.
+    k = np.arange(n_max + 1)
+    ts = []
+    for axis in (0, 1):
+        lo = np.minimum(a[0, axis], b[:, axis])
+        bounds = lo[:, None] + 0.5 + k[None, :]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (bounds - a[0, axis]) / d[:, axis:axis + 1]
+        ts.append(np.where((t > 0.0) & (t < 1.0), t, 0.0))  # t = 0 is the start cell: free
+    t = np.concatenate(ts, axis=1)  # (M, P)
+    # A crossing point lies on a boundary: the cells either side of it (both sides on both axes
+    # at a corner) are the cells the segment enters or touches there.
+    for axis, limit in ((0, height), (1, width)):
+        coord = a[0, axis] + t * d[:, axis:axis + 1] + 0.5
+        cells = (np.floor(coord - _EPS).astype(np.int64), np.floor(coord + _EPS).astype(np.int64))
+        if axis == 0:
+            rows = [np.clip(c, 0, limit - 1) for c in cells]
+        else:
+            cols = [np.clip(c, 0, limit - 1) for c in cells]
+    for r in rows:
+        for c in cols:
+            ok &= ~blocked[r, c].any(axis=1)
     return ok
 
 
