@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./mission.schema.json
 # Drive out to a goal, look around while standing there, and come back to the start pose
 # (the map origin), replanning on the way back through the map built on the way out.
 mission:

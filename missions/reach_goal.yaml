@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./mission.schema.json
 # The thesis' scenario: align with the floor, map while standing still, then drive to the goal,
 # replanning every 1.5 s (and at once when the path is blocked) while following the carrot, under
 # both guards: stop on tracking loss outermost, pause on excessive yaw/pitch rate inside it.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./mission.schema.json
 # Visit a list of goals in turn. Each visit sets the goal from the waypoint list, then plans and
 # drives there under the tracking and rate guards; a visit is retried once if driving fails.
 mission:

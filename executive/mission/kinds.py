@@ -43,20 +43,19 @@ def _check_rate(params: Mapping[str, Any]) -> list[str]:
     return []
 
 
-_memory = Param("memory", "bool", default=True,
-                doc="resume at the running child on the next tick (false: start from the first child)")
-
 _KIND_LIST = [
-    KindSpec("sequence", "composite", (_memory,), ("children",),
-             "Tick children in order; FAILURE at the first failure, SUCCESS when all succeed."),
-    KindSpec("fallback", "composite", (_memory,), ("children",),
-             "Tick children in order; SUCCESS at the first success, FAILURE when all fail (a selector)."),
+    KindSpec("sequence", "composite", (), ("children",),
+             "Tick children in order, resuming at the running one; FAILURE at the first failure, SUCCESS "
+             "when all succeed (py_trees Sequence with memory)."),
+    KindSpec("fallback", "composite", (), ("children",),
+             "Tick children in order, resuming at the running one; SUCCESS at the first success, FAILURE "
+             "when all fail (a selector, with memory)."),
     KindSpec("reactive_sequence", "composite", (), ("children",),
-             "A sequence that re-checks earlier children every tick and halts a running later one "
-             "when an earlier child fails."),
+             "A sequence that starts from the first child every tick, so a running later child is halted "
+             "the moment an earlier one fails (py_trees Sequence without memory)."),
     KindSpec("reactive_fallback", "composite", (), ("children",),
-             "A fallback that re-tries earlier children every tick and halts a running later one "
-             "when an earlier child succeeds."),
+             "A fallback that starts from the first child every tick, so a running later child is halted "
+             "the moment an earlier one succeeds (py_trees Selector without memory)."),
     KindSpec("parallel", "composite",
              (Param("policy", "str", default="success_on_all", choices=PARALLEL_POLICIES,
                     doc="SUCCESS when all children succeed, or when one does; FAILURE when any fails"),

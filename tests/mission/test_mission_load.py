@@ -138,10 +138,10 @@ tree:
 
 def test_composite_accepts_list_or_mapping_form() -> None:
     as_list = load_mission_text("mission: {name: m}\ntree: {sequence: [plan, goal_reached]}\n")
-    as_map = load_mission_text("mission: {name: m}\ntree: {sequence: {memory: false, children: [plan]}}\n")
+    as_map = load_mission_text("mission: {name: m}\ntree: {sequence: {name: steps, children: [plan]}}\n")
     assert [c.kind for c in as_list.tree.children] == ["plan", "goal_reached"]
-    assert as_list.tree.params == {"memory": True}
-    assert as_map.tree.params == {"memory": False}
+    assert (as_list.tree.name, as_map.tree.name) == ("sequence", "steps")
+    assert [c.kind for c in as_map.tree.children] == ["plan"]
 
 
 def test_guard_children_are_condition_then_child() -> None:
