@@ -29,7 +29,7 @@ from sim.world import World
 
 NEAR_M = 0.05  # clip plane for rasterising; depth below DEPTH_MIN_M is reported invalid anyway
 LIGHT_DIR = np.array([0.35, 0.55, 0.76]) / np.linalg.norm([0.35, 0.55, 0.76])
-VOID_RGB = (25, 25, 30)
+_FAR_M = 1.0e4  # depth buffer value where no surface is hit (reads the black sentinel face)
 _UV_BIAS = float(1 << 16)  # texels added so texture coordinates stay positive (clean wrap)
 
 
@@ -79,11 +79,12 @@ class Renderer:
         faces = _build_faces(world, materials)
         self._faces = faces
         self._cylinders = _build_cylinders(world, materials)
-        self._atlas = np.concatenate([material_levels(m, world.seed).reshape(-1)
+        # One texture library for every world: surfaces differ by their seeded uv offsets.
+        self._atlas = np.concatenate([material_levels(m, 0).reshape(-1)
                                       for m in materials]) if materials else np.zeros(1, np.uint32)
 
         f_total = len(faces.normal) + len(self._cylinders)
-        # Per-face tables with one extra sentinel row at the end: face id -1 (no hit) reads it.
+        # Per-face tables with one extra sentinel row at the end, read where no surface is hit.
         level_size = TILE_TEXELS * TILE_TEXELS
         mat = np.concatenate([faces.material, [c["material"] for c in self._cylinders], [0]])
         self._tex_base = (mat * (LEVELS * level_size)).astype(np.int32)
@@ -104,13 +105,14 @@ class Renderer:
         off = np.concatenate([faces.offset_uv, np.array([c["offset_uv"] for c in self._cylinders]
                                                         ).reshape(-1, 2), [[0, 0]]])
         # u = axis_u . p + cu, in texels, kept positive so the bit-mask wrap is a plain modulo.
-        self._au = au * TEXELS_PER_M
-        self._av = av * TEXELS_PER_M
-        self._cu = ((off[:, 0] - np.einsum("ij,ij->i", au, origin)) * TEXELS_PER_M + _UV_BIAS
-                    ).astype(np.float32)
-        self._cv = ((off[:, 1] - np.einsum("ij,ij->i", av, origin)) * TEXELS_PER_M + _UV_BIAS
-                    ).astype(np.float32)
-        self._shiny = np.concatenate([faces.shiny, -np.ones(len(self._cylinders) + 1)])
+        self._au = au.astype(np.float64) * TEXELS_PER_M
+        self._av = av.astype(np.float64) * TEXELS_PER_M
+        self._cu = (off[:, 0] - np.einsum("ij,ij->i", au, origin)) * TEXELS_PER_M + _UV_BIAS
+        self._cv = (off[:, 1] - np.einsum("ij,ij->i", av, origin)) * TEXELS_PER_M + _UV_BIAS
+        self._shiny = np.concatenate([faces.shiny, -np.ones(len(self._cylinders) + 1)]).astype(np.float32)
+        self._has_shiny = bool((self._shiny >= 0).any())
+        self._sentinel = f_total  # face id of "no surface": the last row of every table
+        self._inv_dist = np.zeros(f_total + 1, np.float32)
         self._n_faces = len(faces.normal)
         self._f_total = f_total
 
@@ -125,6 +127,8 @@ class Renderer:
         self._t = np.empty((h, w), np.float32)
         self._id = np.empty((h, w), np.int16)
         self._mask = np.zeros((h, w), np.uint8)
+        self._u = np.zeros((h, w), np.float32)  # texture coordinates in texels (biased > 0)
+        self._v = np.zeros((h, w), np.float32)
 
     # -- public ---------------------------------------------------------------------------------
 
@@ -141,12 +145,11 @@ class Renderer:
         R = T[:3, :3]
         o = T[:3, 3]
         self._raycast(R, o)
-        t = self._t
-        ids = self._id
-        colour = self._shade_and_texture(R, o)
+        ids = self._id.astype(np.intp)  # sentinel, not -1, so every take is a plain index
+        colour = self._shade_and_texture(o, ids)
         rng = np.random.default_rng([self.seed, int(stamp_ns) & 0xFFFFFFFFFFFFFFFF])
         offsets = rng.integers(0, self._h * self._w, 4)
-        depth_mm = self._depth(t, ids, offsets, abs(angular_rate_rps))
+        depth_mm = self._depth(ids, offsets, abs(angular_rate_rps))
         colour = self._colour_effects(colour, offsets[3], angular_rate_rps, angular_velocity_camera_rps)
         return RgbdFrame(colour=colour, depth_mm=depth_mm, intrinsics=self.intrinsics,
                          stamp_ns=int(stamp_ns), meta={"source": "sim", "world": self.world.name})
@@ -155,30 +158,40 @@ class Renderer:
         """Noise-free z-depth in metres (inf where nothing is hit), for tests and scoring."""
         T = np.asarray(T_world_camera, dtype=np.float64)
         self._raycast(T[:3, :3], T[:3, 3])
-        return self._t.copy()
+        return np.where(self._id != self._sentinel, self._t, np.float32(np.inf))
 
     # -- ray casting ----------------------------------------------------------------------------
 
     def _raycast(self, R: np.ndarray, o: np.ndarray) -> None:
-        t = self._t
-        ids = self._id
-        t.fill(np.inf)
-        ids.fill(-1)
+        """Fill the depth, face-id and texture-coordinate buffers for a camera at (R, o).
+
+        A texture coordinate on a plane is linear along the ray, u = (a.o + cu) + t (a.d), with
+        a.d = (a^T R) . (xn, yn, 1) a row term plus a column term, so it is computed on the
+        face's screen rectangle together with the depth, without per-pixel table lookups.
+        """
+        t, ids, ubuf, vbuf = self._t, self._id, self._u, self._v
+        t.fill(_FAR_M)  # finite, so texture maths on empty pixels stays finite
+        ids.fill(self._sentinel)
         f = self._faces
         fx, fy = self.intrinsics.fx, self.intrinsics.fy
         cx, cy = self.intrinsics.cx, self.intrinsics.cy
         h, w = self._h, self._w
         xn, yn = self._xn, self._yn
+        # Per-face numbers for this pose (Python floats keep the pixel maths in float32).
+        Au = (self._au @ R).tolist()
+        Av = (self._av @ R).tolist()
+        cu = (self._cu + self._au @ o).tolist()
+        cv = (self._cv + self._av @ o).tolist()
 
         corners_cam = (f.corners - o) @ R  # (F, 4, 3): world -> camera is R^T (p - o)
         num = np.einsum("ij,ij->i", f.normal, f.corners[:, 0, :] - o)  # n.(P0 - o)
-        nR = f.normal @ R  # (F, 3): n . d = nR0 xn + nR1 yn + nR2
+        nR = (f.normal @ R).tolist()  # n . d = nR0 xn + nR1 yn + nR2
         visible = ~(f.one_sided & (num >= -1e-9))
-        zc = corners_cam[:, :, 2]
-        visible &= zc.max(axis=1) > NEAR_M
+        visible &= corners_cam[:, :, 2].max(axis=1) > NEAR_M
         visible &= np.abs(num) > 1e-6
+        num = num.tolist()
         mask = self._mask
-        for i in np.flatnonzero(visible):
+        for i in np.flatnonzero(visible).tolist():
             poly = _clip_near(corners_cam[i])
             if poly is None:
                 continue
@@ -197,20 +210,35 @@ class Renderer:
             else:
                 pts = np.round(np.stack([px - c0, py - r0], axis=1) * 16).astype(np.int32)
                 cv2.fillConvexPoly(region, pts, 1, lineType=cv2.LINE_8, shift=4)
+            xs, ys = xn[c0:c1], yn[r0:r1]
             a, b, c = nR[i]
-            nd = (b * yn[r0:r1] + c)[:, None] + (a * xn[c0:c1])[None, :]
+            ti = (b * ys + c)[:, None] + (a * xs)[None, :]
             with np.errstate(divide="ignore", invalid="ignore"):
-                ti = num[i] / nd
+                np.divide(num[i], ti, out=ti)
             tr = t[r0:r1, c0:c1]
-            win = region.view(bool) & (ti < tr) & (ti > 0)
-            np.copyto(tr, ti, where=win)
-            ids[r0:r1, c0:c1][win] = i
+            win = ti < tr
+            win &= region.view(bool)
+            win &= ti > 0
+            self._write(ti, win, i, r0, r1, c0, c1, xs, ys, Au[i], Av[i], cu[i], cv[i])
         for k, cyl in enumerate(self._cylinders):
-            self._cast_cylinder(cyl, self._n_faces + k, R, o)
+            i = self._n_faces + k
+            self._cast_cylinder(cyl, i, R, o, Au[i], Av[i], cu[i], cv[i])
 
-    def _cast_cylinder(self, cyl: dict, face_id: int, R: np.ndarray, o: np.ndarray) -> None:
+    def _write(self, ti: np.ndarray, win: np.ndarray, face: int, r0: int, r1: int, c0: int, c1: int,
+               xs: np.ndarray, ys: np.ndarray, au: list, av: list, cu: float, cv: float) -> None:
+        """Store depth, face id and texture coordinates where a surface is the nearest so far."""
+        np.copyto(self._t[r0:r1, c0:c1], ti, where=win)
+        self._id[r0:r1, c0:c1][win] = face
+        for coeff, const, buf in ((au, cu, self._u), (av, cv, self._v)):
+            uv = (coeff[1] * ys + coeff[2])[:, None] + (coeff[0] * xs)[None, :]
+            uv *= ti
+            uv += const
+            np.copyto(buf[r0:r1, c0:c1], uv, where=win)
+
+    def _cast_cylinder(self, cyl: dict, face_id: int, R: np.ndarray, o: np.ndarray,
+                       au: list, av: list, cu: float, cv: float) -> None:
         """Side of a vertical cylinder: |(o + t d)_xy - c|^2 = r^2 on its screen rectangle."""
-        ox, oy = o[0] - cyl["centre"][0], o[1] - cyl["centre"][1]
+        ox, oy = float(o[0] - cyl["centre"][0]), float(o[1] - cyl["centre"][1])
         qc = ox * ox + oy * oy - cyl["radius"] ** 2
         if qc <= 0.0:
             return  # camera inside the cylinder: nothing sensible to draw
@@ -218,78 +246,82 @@ class Renderer:
         if box is None:
             return
         r0, r1, c0, c1 = box
-        xn = self._xn[c0:c1][None, :]
-        yn = self._yn[r0:r1][:, None]
-        dx = R[0, 0] * xn + (R[0, 1] * yn + R[0, 2])
-        dy = R[1, 0] * xn + (R[1, 1] * yn + R[1, 2])
-        dz = R[2, 0] * xn + (R[2, 1] * yn + R[2, 2])
+        xs, ys = self._xn[c0:c1], self._yn[r0:r1]
+        xn, yn = xs[None, :], ys[:, None]
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+        dx = r00 * xn + (r01 * yn + r02)
+        dy = r10 * xn + (r11 * yn + r12)
         qa = dx * dx + dy * dy
         qb = 2.0 * (ox * dx + oy * dy)
         disc = qb * qb - 4.0 * qa * qc
         with np.errstate(invalid="ignore", divide="ignore"):
             ti = (-qb - np.sqrt(disc)) / (2.0 * qa)
-        z = o[2] + ti * dz
+        z = float(o[2]) + ti * (r20 * xn + (r21 * yn + r22))
         tr = self._t[r0:r1, c0:c1]
         win = (disc >= 0) & (ti > NEAR_M) & (z >= cyl["z0"]) & (z <= cyl["z1"]) & (ti < tr)
-        np.copyto(tr, ti, where=win)
-        self._id[r0:r1, c0:c1][win] = face_id
+        self._write(ti, win, face_id, r0, r1, c0, c1, xs, ys, au, av, cu, cv)
 
     # -- shading --------------------------------------------------------------------------------
 
-    def _shade_and_texture(self, R: np.ndarray, o: np.ndarray) -> np.ndarray:
+    def _shade_and_texture(self, o: np.ndarray, ids: np.ndarray) -> np.ndarray:
+        """Colour from the depth, face-id and texture-coordinate buffers: one gather per pixel."""
         t = self._t
-        ids = self._id
-        hit = ids >= 0
-        tt = np.where(hit, t, 0.0).astype(np.float32)
-        xn, yn = self._xn[None, :], self._yn[:, None]
-        px = o[0] + tt * (R[0, 0] * xn + (R[0, 1] * yn + R[0, 2]))
-        py = o[1] + tt * (R[1, 0] * xn + (R[1, 1] * yn + R[1, 2]))
-        pz = o[2] + tt * (R[2, 0] * xn + (R[2, 1] * yn + R[2, 2]))
-        au, av = self._au, self._av
-        u = au[ids, 0] * px + au[ids, 1] * py + au[ids, 2] * pz + self._cu[ids]
-        v = av[ids, 0] * px + av[ids, 1] * py + av[ids, 2] * pz + self._cv[ids]
+        # Mip level from the texel footprint of a pixel: t / fx on a facing surface, t^2 / d
+        # on a plane at distance d seen at a grazing angle (the floor far ahead).
+        dist = np.abs(np.einsum("ij,ij->i", self._faces.normal, self._faces.corners[:, 0, :] - o))
+        inv = self._inv_dist
+        inv[:self._n_faces] = TEXELS_PER_M / self.intrinsics.fx / np.maximum(dist, 1e-3)
+        footprint = np.take(inv, ids)
+        footprint *= t
+        np.maximum(footprint, np.float32(TEXELS_PER_M / self.intrinsics.fx), out=footprint)
+        footprint *= t
         mask = TILE_TEXELS - 1
-        iu = u.astype(np.int32) & mask
-        iv = v.astype(np.int32) & mask
-        # Mip level from the pixel footprint on the surface (grows with distance and grazing).
-        footprint = tt / self.intrinsics.fx * TEXELS_PER_M * self._grazing(R, o, ids, tt)
-        level = np.digitize(footprint, np.array([1.5, 3.0, 6.0], np.float32)).astype(np.int32)
-        idx = self._tex_base[ids] + level * (TILE_TEXELS * TILE_TEXELS) + iv * TILE_TEXELS + iu
-        rgba = self._atlas[idx].view(np.uint8).reshape(self._h, self._w, 4)
+        iu = self._u.astype(np.int32)
+        iu &= mask
+        idx = self._v.astype(np.int32)
+        idx &= mask
+        idx *= TILE_TEXELS
+        idx += iu
+        idx += np.take(self._tex_base, ids)
+        level_size = np.int32(TILE_TEXELS * TILE_TEXELS)
+        for threshold in (1.5, 3.0, 6.0):
+            idx += (footprint > threshold).view(np.uint8) * level_size
+        rgba = np.take(self._atlas, idx).view(np.uint8).reshape(self._h, self._w, 4)
         rgb = cv2.cvtColor(rgba, cv2.COLOR_RGBA2RGB)
-        shade = self._shade[ids]
-        rgb = cv2.multiply(rgb, cv2.cvtColor(shade, cv2.COLOR_GRAY2RGB), scale=1.0 / 255.0)
-        rgb[~hit] = VOID_RGB
-        return rgb
-
-    def _grazing(self, R: np.ndarray, o: np.ndarray, ids: np.ndarray, tt: np.ndarray) -> np.ndarray:
-        """1 / |cos| of the viewing angle on planar faces: t^2 |d| / |n.(P0 - o)| ~ t / dist."""
-        f = self._faces
-        dist = np.abs(np.einsum("ij,ij->i", f.normal, f.corners[:, 0, :] - o))
-        inv = np.concatenate([1.0 / np.maximum(dist, 1e-3), np.zeros(len(self._cylinders) + 1)])
-        g = tt * inv.astype(np.float32)[ids]
-        return np.maximum(g, 1.0)
+        shade = cv2.cvtColor(np.take(self._shade, ids), cv2.COLOR_GRAY2RGB)
+        return cv2.multiply(rgb, shade, scale=1.0 / 255.0)
 
     # -- sensor effects -------------------------------------------------------------------------
 
-    def _depth(self, t: np.ndarray, ids: np.ndarray, offsets: np.ndarray, rate_rps: float) -> np.ndarray:
+    def _depth(self, ids: np.ndarray, offsets: np.ndarray, rate_rps: float) -> np.ndarray:
+        t = self._t
         n = self._h * self._w
         nm = self.noise
         g = self._gauss[offsets[0]:offsets[0] + n].reshape(self._h, self._w)
         u = self._uniform[offsets[1]:offsets[1] + n].reshape(self._h, self._w)
-        k = nm.depth_sigma_k_per_m * (1.0 + nm.depth_noise_per_rps * rate_rps)
-        z = t + (k * t * t) * g
-        shiny = self._shiny[ids]
-        is_shiny = shiny >= 0
-        if is_shiny.any():
-            lo, hi = nm.shiny_extra_depth
-            u2 = self._uniform[offsets[2]:offsets[2] + n].reshape(self._h, self._w)
-            z = np.where(is_shiny, t * (1.0 + lo + (hi - lo) * u2), z)
-        valid = (ids >= 0) & (z >= DEPTH_MIN_M) & (z <= DEPTH_MAX_M) & (u >= nm.dropout_fraction)
-        if is_shiny.any():
-            valid &= ~(is_shiny & (u2 < shiny))
+        k = float(nm.depth_sigma_k_per_m * (1.0 + nm.depth_noise_per_rps * rate_rps))
+        z = t * t
+        z *= g
+        z *= k
+        z += t
+        valid = u >= nm.dropout_fraction
+        valid &= t <= DEPTH_MAX_M  # beyond range (or nothing hit): no measurement, not noise
+        valid &= z >= DEPTH_MIN_M
+        valid &= z <= DEPTH_MAX_M
+        if self._has_shiny:
+            shiny = np.take(self._shiny, ids)
+            is_shiny = shiny >= 0
+            if is_shiny.any():
+                lo, hi = nm.shiny_extra_depth
+                u2 = self._uniform[offsets[2]:offsets[2] + n].reshape(self._h, self._w)
+                # Reflections: depth of what the mirror shows, farther than the surface.
+                np.copyto(z, t * (1.0 + lo + (hi - lo) * u2), where=is_shiny)
+                valid &= ~(is_shiny & (u2 < shiny))
+                valid &= z <= DEPTH_MAX_M
+        z *= 1000.0
+        z += 0.5
         depth = np.zeros((self._h, self._w), np.uint16)
-        np.copyto(depth, (z * 1000.0 + 0.5).astype(np.uint16), where=valid)
+        np.copyto(depth, z, where=valid, casting="unsafe")
         return depth
 
     def _colour_effects(self, rgb: np.ndarray, offset: int, rate_rps: float,
