@@ -5,7 +5,7 @@ from hypothesis import given, settings, strategies as st
 
 from skills.planning import inflate, plan_astar, plan_bfs, prune_path, segments_clear
 
-from tests.planning.test_planning_search import reference_moves
+from planning_reference_bfs import reference_moves
 
 
 @st.composite
