@@ -1,0 +1,244 @@
+"""`sk8o slam-eval SEQUENCE`: run a SLAM backend over a sequence and score it against ground truth.
+
+SEQUENCE is ``WORLD:PROFILE`` (a simulated drive, e.g. ``lab:circle_2m``) or an MCAP recording
+holding ``camera/rgbd`` and ``sim/truth``. Prints ATE RMSE after SE(3) alignment, RPE, frames
+lost, relocalisations, loop closures and ms per frame, and writes TUM trajectories (estimate and
+truth) that ``evo_ape tum truth.tum estimate.tum --align`` scores the same way.
+
+Also `sk8o slam-vocab SEQUENCE... -o orbvoc.txt`: build the ORB vocabulary ORB-SLAM3 needs from
+simulated or recorded frames (nothing is downloaded).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+# Start poses (world frame x m, y m, yaw rad) from which each drive profile stays clear of the
+# furniture; the world's own start drives straight through the lab's desk island.
+START_POSES: dict[str, dict[str, tuple[float, float, float]]] = {
+    "lab": {
+        "straight_5m": (0.6, 2.0, 0.0),
+        "l_4m_3m": (1.5, 1.6, 0.0),
+        "circle_2m": (3.6, 1.0, 0.0),
+        "spin_30dps": (2.0, 3.0, 0.0),
+    },
+}
+
+Frame = tuple[np.ndarray, np.ndarray, float, np.ndarray]  # colour RGB, depth m, stamp s, T_map_camera truth
+
+
+class SequenceError(ValueError):
+    """A sequence name or file that cannot be turned into frames."""
+
+
+def start_pose(world_name: str, profile: str) -> tuple[float, float, float] | None:
+    return START_POSES.get(world_name, {}).get(profile)
+
+
+def sim_frames(world_name: str, profile: str, width: int = 640, seed: int = 0,
+               max_frames: int | None = None, blank: tuple[float, float] | None = None,
+               motion_blur: bool = True) -> list[Frame]:
+    """Frames of a simulated drive; ``blank`` = (start s, duration s) covers the camera (black, no depth)."""
+    from bus.camera import D455_640x480
+    from sim.profiles import PROFILES, generate_sequence
+    from sim.world import load_world
+
+    if profile not in PROFILES:
+        raise SequenceError(f"unknown drive profile {profile!r}; choose one of {sorted(PROFILES)}")
+    intrinsics = D455_640x480 if width == 640 else D455_640x480.scaled(width, width * 3 // 4)
+    world = load_world(world_name)
+    frames: list[Frame] = []
+    for frame, T_truth in generate_sequence(world, profile, intrinsics, seed=seed, max_frames=max_frames,
+                                            start_pose=start_pose(world.name, profile),
+                                            motion_blur=motion_blur):
+        stamp_s = frame.stamp_ns * 1e-9
+        colour, depth_m = frame.colour, frame.depth_m
+        if blank is not None and blank[0] <= stamp_s < blank[0] + blank[1]:
+            colour = np.zeros_like(colour)
+            depth_m = np.zeros_like(depth_m)
+        frames.append((colour, depth_m, stamp_s, T_truth))
+    return frames
+
+
+def _transform(msg: Any) -> np.ndarray:
+    from bus.geometry import make_transform, rotation_from_quaternion
+
+    q = msg.rotation
+    t = msg.translation
+    return make_transform(rotation_from_quaternion(q.x, q.y, q.z, q.w), (t.x, t.y, t.z))
+
+
+def mcap_frames(path: str | Path) -> tuple[list[Frame], Any]:
+    """Frames of a recording, each paired with the latest ``sim/truth`` at or before it."""
+    from bus.camera import Intrinsics
+    from bus.recording import read_messages
+
+    truths: list[tuple[int, np.ndarray]] = []
+    images: list[Any] = []
+    for rec in read_messages(path, topics=["*camera/rgbd", "*sim/truth"]):
+        msg = rec.decode()
+        if rec.topic.endswith("sim/truth"):
+            truths.append((rec.log_time_ns, _transform(msg.t_map_camera)))
+        else:
+            images.append((rec.log_time_ns, msg))
+    if not images or not truths:
+        raise SequenceError(f"{path}: needs camera/rgbd and sim/truth messages, found "
+                            f"{len(images)} frames and {len(truths)} truth poses")
+    truth_times = np.array([t for t, _ in truths])
+    frames: list[Frame] = []
+    intrinsics = None
+    for log_ns, msg in images:
+        k = int(np.searchsorted(truth_times, log_ns, side="right")) - 1
+        if k < 0:
+            continue
+        i = msg.intrinsics
+        intrinsics = Intrinsics(i.width, i.height, i.fx, i.fy, i.cx, i.cy, tuple(i.distortion) or (0.0,) * 5)
+        colour = np.frombuffer(msg.colour_rgb8, np.uint8).reshape(i.height, i.width, 3)
+        depth = np.frombuffer(msg.depth_u16, "<u2").reshape(i.height, i.width).astype(np.float32)
+        depth_m = depth * np.float32(msg.depth_scale_m or 0.001)
+        stamp_s = msg.timestamp.seconds + msg.timestamp.nanos * 1e-9
+        frames.append((colour, depth_m, stamp_s, truths[k][1]))
+    return frames, intrinsics
+
+
+def load_sequence(text: str, width: int = 640, seed: int = 0, max_frames: int | None = None,
+                  blank: tuple[float, float] | None = None) -> tuple[list[Frame], Any, str]:
+    """Frames, intrinsics and a file-name-safe label for ``WORLD:PROFILE`` or ``file.mcap``."""
+    from bus.camera import D455_640x480
+
+    if text.endswith(".mcap"):
+        frames, intrinsics = mcap_frames(text)
+        return frames[:max_frames] if max_frames else frames, intrinsics, Path(text).stem
+    if ":" not in text:
+        raise SequenceError(f"sequence {text!r} must be WORLD:PROFILE (e.g. lab:circle_2m) or a .mcap file")
+    world, profile = text.split(":", 1)
+    frames = sim_frames(world, profile, width, seed, max_frames, blank)
+    intrinsics = D455_640x480 if width == 640 else D455_640x480.scaled(width, width * 3 // 4)
+    return frames, intrinsics, f"{world}_{profile}"
+
+
+def evaluate(frames: list[Frame], intrinsics: Any, backend: str = "orb",
+             config: dict[str, Any] | None = None):
+    """Run one backend over the frames; returns a :class:`perception.slam.evaluate.SequenceReport`."""
+    from perception.slam.evaluate import run_sequence
+    from perception.slam.factory import make_tracker
+
+    tracker = make_tracker(backend, config, intrinsics=intrinsics)
+    try:
+        return run_sequence(tracker, frames, backend)
+    finally:
+        close = getattr(tracker, "close", None)
+        if close is not None:
+            close()
+
+
+def _load_config(path: str | None) -> dict[str, Any]:
+    if not path:
+        return {}
+    import yaml
+
+    data = yaml.safe_load(Path(path).read_text()) or {}
+    if not isinstance(data, dict):
+        raise SequenceError(f"{path}: the backend config must be a mapping of settings")
+    return data
+
+
+def _parse_blank(text: str | None) -> tuple[float, float] | None:
+    if not text:
+        return None
+    try:
+        start, duration = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise SequenceError(f"--blank expects START_S:DURATION_S (e.g. 5:1), got {text!r}") from None
+    return start, duration
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("slam-eval", help="score a SLAM backend on a simulated drive or a recording",
+                       description=__doc__.split("\n\n")[0] + " " + __doc__.split("\n\n")[1],
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("sequence", help="WORLD:PROFILE (profiles: straight_5m, l_4m_3m, circle_2m, "
+                   "spin_30dps) or a .mcap recording with camera/rgbd and sim/truth")
+    p.add_argument("--backend", default="orb", choices=["orb", "orbslam3"], help="tracker (default orb)")
+    p.add_argument("--config", default=None, help="YAML mapping of backend settings")
+    p.add_argument("--vocabulary", default=None, help="ORB vocabulary for the orbslam3 backend")
+    p.add_argument("--width", type=int, default=640, help="simulated image width, 4:3 (default 640)")
+    p.add_argument("--frames", type=int, default=None, help="use only the first N frames")
+    p.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
+    p.add_argument("--blank", default=None, help="START_S:DURATION_S with the camera covered")
+    p.add_argument("-o", "--output", default=".", help="directory for the TUM files (default .)")
+    p.set_defaults(func=run)
+
+    v = sub.add_parser("slam-vocab", help="build an ORB vocabulary for ORB-SLAM3 from frames",
+                       description="Cluster ORB descriptors of simulated drives or recordings into a "
+                       "DBoW2 text vocabulary (the ORBvoc.txt format). Nothing is downloaded.")
+    v.add_argument("sequences", nargs="+", help="WORLD:PROFILE or .mcap, one or more")
+    v.add_argument("-o", "--output", required=True, help="vocabulary file to write")
+    v.add_argument("--every", type=int, default=5, help="use every Nth frame (default 5)")
+    v.add_argument("--k", type=int, default=10, help="branching factor (default 10)")
+    v.add_argument("--levels", type=int, default=5, help="tree depth (default 5)")
+    v.add_argument("--seed", type=int, default=0, help="clustering seed (default 0)")
+    v.set_defaults(func=run_vocab)
+
+
+def run(args: argparse.Namespace) -> int:
+    try:
+        config = _load_config(args.config)
+        if args.vocabulary:
+            config["vocabulary"] = args.vocabulary
+        frames, intrinsics, label = load_sequence(args.sequence, args.width, args.seed, args.frames,
+                                                  _parse_blank(args.blank))
+    except (SequenceError, ValueError, OSError) as exc:
+        print(f"sk8o slam-eval: {exc}", file=sys.stderr)
+        return 2
+    from perception.slam.types import SlamBackendUnavailable
+
+    try:
+        report = evaluate(frames, intrinsics, args.backend, config)
+    except (SlamBackendUnavailable, ValueError) as exc:
+        print(f"sk8o slam-eval: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.output)
+    out.mkdir(parents=True, exist_ok=True)
+    estimate_path = out / f"{label}_{args.backend}_estimate.tum"
+    truth_path = out / f"{label}_truth.tum"
+    report.write_tum(estimate_path, truth_path)
+    rows = [("frames", f"{report.frames}"), ("tracked", f"{report.frames_tracked}"),
+            ("lost", f"{report.frames_lost}"), ("relocalisations", f"{report.relocalisations}"),
+            ("loop closures", f"{report.loop_closures}"), ("ATE RMSE", f"{report.ate_rmse_m * 100:.2f} cm"),
+            ("RPE (1 frame)", f"{report.rpe_trans_m * 1000:.1f} mm, {report.rpe_rot_deg:.3f} deg"),
+            ("ms/frame p50", f"{report.ms_p50:.1f}"), ("ms/frame p95", f"{report.ms_p95:.1f}")]
+    print(f"{args.sequence} with {args.backend}")
+    for name, value in rows:
+        print(f"  {name:<16} {value}")
+    print(f"  wrote {estimate_path} and {truth_path}")
+    return 0
+
+
+def run_vocab(args: argparse.Namespace) -> int:
+    from perception.slam.vocabulary import (VocabularyError, build_vocabulary, collect_descriptors,
+                                            write_dbow2_text)
+
+    try:
+        colours = []
+        for text in args.sequences:
+            frames, _, _ = load_sequence(text)
+            colours.extend(f[0] for f in frames[:: max(1, args.every)])
+        descriptors, owners = collect_descriptors(colours)
+        vocabulary = build_vocabulary(descriptors, owners, k=args.k, levels=args.levels, seed=args.seed)
+        path = write_dbow2_text(vocabulary, args.output)
+    except (SequenceError, VocabularyError, ValueError, OSError) as exc:
+        print(f"sk8o slam-vocab: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {path}: {vocabulary.n_words} words (k={args.k}, {args.levels} levels) "
+          f"from {descriptors.shape[0]} descriptors of {len(colours)} frames")
+    return 0
+
+
+__all__ = ["register", "run", "run_vocab", "sim_frames", "load_sequence", "evaluate", "START_POSES",
+           "start_pose", "SequenceError"]
