@@ -13,7 +13,7 @@ parameters:
 
 subtrees:
   leg:
-    description: go to a target under both guards, giving up after a timeout
+    description: go to a target under the tracking guard, replanning held while rates are excessive; give up after a timeout
     parameters:
       target: {type: point2}
     tree:
@@ -25,18 +25,17 @@ subtrees:
               guard:
                 condition: {stop_on_tracking_loss: {relocalise_timeout_s: 10.0}}
                 child:
-                  while:
-                    condition: pause_on_excessive_rate
-                    child:
-                      reactive_fallback:
-                        - goal_reached: {goal: $target}
-                        - sequence:
-                            - plan: {goal: $target}
-                            - parallel:
-                                policy: success_on_one
-                                children:
-                                  - replan: {goal: $target, period_s: 1.5}
-                                  - follow_carrot: {max_speed_mps: $max_speed_mps}
+                  reactive_fallback:
+                    - goal_reached: {goal: $target}
+                    - sequence:
+                        - plan: {goal: $target}
+                        - parallel:
+                            policy: success_on_one
+                            children:
+                              - while:
+                                  condition: pause_on_excessive_rate
+                                  child: {replan: {goal: $target, period_s: 1.5}}
+                              - follow_carrot: {max_speed_mps: $max_speed_mps}
 
 tree:
   sequence:

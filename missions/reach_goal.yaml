@@ -1,7 +1,10 @@
 # yaml-language-server: $schema=./mission.schema.json
 # The thesis' scenario: align with the floor, map while standing still, then drive to the goal,
-# replanning every 1.5 s (and at once when the path is blocked) while following the carrot, under
-# both guards: stop on tracking loss outermost, pause on excessive yaw/pitch rate inside it.
+# replanning every 1.5 s (and at once when the path is blocked) while following the carrot.
+# Stop on tracking loss guards the whole drive (zero command at once). Pause on excessive yaw/pitch
+# rate guards replanning: while the camera turns too fast, mapping is paused and replanning held,
+# but the carrot keeps steering along the current path, as in the thesis (control runs
+# independently of planning).
 mission:
   name: reach_goal
   description: Initialise the floor, map for 7.5 s standing still, then plan and drive to the goal.
@@ -34,23 +37,23 @@ tree:
           condition:
             stop_on_tracking_loss: {stale_after_s: 0.3, relocalise_timeout_s: 10.0}
           child:
-            guard:
-              name: pause on excessive rate
-              condition:
-                pause_on_excessive_rate: {max_yaw_rate_dps: 45.0, max_pitch_rate_dps: 30.0}
-              child:
-                parallel:
-                  name: drive to goal
-                  policy: success_on_one
-                  children:
-                    - replan: {period_s: $replan_period_s, margin_m: 0.3}
-                    - sequence:
-                        name: follow until reached
-                        children:
-                          - follow_carrot:
-                              lookahead_m: 0.5
-                              max_speed_mps: $max_speed_mps
-                              max_yaw_rate_dps: 30.0
-                              tolerance_m: 0.15
-                          - goal_reached: {tolerance_m: 0.15}
+            parallel:
+              name: drive to goal
+              policy: success_on_one
+              children:
+                - guard:
+                    name: pause on excessive rate
+                    condition:
+                      pause_on_excessive_rate: {max_yaw_rate_dps: 45.0, max_pitch_rate_dps: 30.0}
+                    child:
+                      replan: {period_s: $replan_period_s, margin_m: 0.3}
+                - sequence:
+                    name: follow until reached
+                    children:
+                      - follow_carrot:
+                          lookahead_m: 0.5
+                          max_speed_mps: $max_speed_mps
+                          max_yaw_rate_dps: 30.0
+                          tolerance_m: 0.15
+                      - goal_reached: {tolerance_m: 0.15}
       - log: {message: goal reached}

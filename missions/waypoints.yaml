@@ -1,6 +1,7 @@
 # yaml-language-server: $schema=./mission.schema.json
 # Visit a list of goals in turn. Each visit sets the goal from the waypoint list, then plans and
-# drives there under the tracking and rate guards; a visit is retried once if driving fails.
+# drives there under the tracking guard, replanning held while the camera turns too fast; a visit
+# is retried once if driving fails.
 mission:
   name: waypoints
   description: Initialise, map, then visit three waypoints in order.
@@ -17,25 +18,22 @@ parameters:
 
 subtrees:
   drive_to_goal:
-    description: plan, then replan and follow the carrot to the blackboard goal under both guards
+    description: plan, then replan (held while rates are excessive) and follow the carrot to the blackboard goal
     parameters:
       speed_mps: {type: float, default: 0.2}
     tree:
       guard:
         condition: stop_on_tracking_loss
         child:
-          guard:
-            condition: pause_on_excessive_rate
-            child:
-              sequence:
-                - plan
-                - parallel:
-                    policy: success_on_one
-                    children:
-                      - replan: {period_s: 1.5}
-                      - sequence:
-                          - follow_carrot: {max_speed_mps: $speed_mps}
-                          - goal_reached
+          sequence:
+            - plan
+            - parallel:
+                policy: success_on_one
+                children:
+                  - while: {condition: pause_on_excessive_rate, child: {replan: {period_s: 1.5}}}
+                  - sequence:
+                      - follow_carrot: {max_speed_mps: $speed_mps}
+                      - goal_reached
   visit:
     description: make waypoint `index` the goal and drive to it
     parameters:

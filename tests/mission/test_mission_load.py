@@ -32,22 +32,39 @@ def test_shipped_missions_include_the_three_scenarios() -> None:
     assert {"reach_goal", "waypoints", "explore_and_return"} <= {path.stem for path in SHIPPED}
 
 
-def test_reach_goal_drives_under_both_guards_after_stationary_mapping() -> None:
+def _ancestors(root: NodeSpec, target: NodeSpec) -> list[NodeSpec]:
+    for child in root.children:
+        if child is target:
+            return [root]
+        below = _ancestors(child, target)
+        if below:
+            return [root, *below]
+    return []
+
+
+def _guarded_by(mission: Mission, node: NodeSpec) -> set[str]:
+    """The conditions of the guards whose guarded child (not condition) holds `node`."""
+    return {guard.children[0].kind for guard in _ancestors(mission.tree, node)
+            if guard.kind in ("guard", "while") and any(n is node for n in guard.children[1].walk())}
+
+
+def test_reach_goal_maps_while_stationary_before_driving_under_the_guards() -> None:
     mission = load_mission(MISSIONS_DIR / "reach_goal.yaml")
     steps = [child.kind for child in mission.tree.children]
     assert steps.index("initialise_floor_plane") < steps.index("map_while_stationary") < steps.index("guard")
     (mapping,) = _find(mission, "map_while_stationary")
     assert mapping.params["duration_s"] == 7.5
-    outer = next(child for child in mission.tree.children if child.kind == "guard")
-    assert outer.children[0].kind == "stop_on_tracking_loss"
-    inner = outer.children[1]
-    assert inner.kind == "guard" and inner.children[0].kind == "pause_on_excessive_rate"
-    drive = inner.children[1]
-    assert drive.kind == "parallel" and drive.params["policy"] == "success_on_one"
-    kinds = {node.kind for node in drive.walk()}
-    assert {"replan", "follow_carrot", "goal_reached"} <= kinds
     (replan,) = _find(mission, "replan")
+    (follow,) = _find(mission, "follow_carrot")
+    (reached,) = _find(mission, "goal_reached")
     assert replan.params["period_s"] == 1.5
+    # replanning is held on excessive rate and stopped on tracking loss; the carrot stops on tracking loss
+    assert _guarded_by(mission, replan) == {"stop_on_tracking_loss", "pause_on_excessive_rate"}
+    assert _guarded_by(mission, follow) == {"stop_on_tracking_loss"}
+    assert _guarded_by(mission, reached) == {"stop_on_tracking_loss"}
+    (drive,) = _find(mission, "parallel")
+    assert drive.params["policy"] == "success_on_one"
+    assert {replan.line, follow.line} <= {n.line for n in drive.walk()}
 
 
 def test_skill_defaults_are_filled_in_and_ints_become_floats() -> None:
