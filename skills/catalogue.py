@@ -151,8 +151,10 @@ def _check_set_goal(params: Mapping[str, Any]) -> list[str]:
     if has_goal == has_list:
         return ["set_goal needs exactly one of 'goal' or 'waypoints' (with 'index')"]
     if has_list:
-        index = params.get("index", 0)
+        index = params.get("index")
         count = len(params["waypoints"])
+        if index is None:
+            return ["set_goal with 'waypoints' needs 'index': which waypoint becomes the goal"]
         if isinstance(index, int) and not 0 <= index < count:
             return [f"index {index} is out of range: there are {count} waypoints, so 0..{count - 1}"]
     return []
@@ -163,7 +165,7 @@ register_skill(
     params=[
         _goal_param("the new goal in the map frame"),
         Param("waypoints", "points2", unit="m", min=1, doc="a list of goals; index picks one"),
-        Param("index", "int", default=0, min=0, doc="which waypoint becomes the goal"),
+        Param("index", "int", min=0, doc="with waypoints: which one becomes the goal (from 0)"),
     ],
     check=_check_set_goal,
     doc="Write the goal (or waypoints[index]) to the blackboard goal; SUCCESS at once.",

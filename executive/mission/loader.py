@@ -99,7 +99,8 @@ def _infer_type(value: Any, name: str) -> str | None:
     if isinstance(value, Mapping):
         return "point2"
     if isinstance(value, list):
-        return "points2"
+        is_pair = len(value) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        return "point2" if is_pair else "points2"
     return None
 
 
@@ -199,8 +200,9 @@ class _Checker:
                 self.error(key_pos, f"parameter name '{name}' is not a valid name", key=name,
                            expected="letters, digits and underscores, not starting with a digit")
                 continue
-            if name in reserved:
-                self.error(key_pos, f"parameter name '{name}' is a node kind; choose another name", key=name)
+            if name in reserved or name == "name":
+                what = "the node display name key" if name == "name" else "a node kind"
+                self.error(key_pos, f"parameter name '{name}' is {what}; choose another name", key=name)
                 continue
             binding = self.declaration(name, key_pos, decl, need_default)
             # A failed declaration stays known, so references to it do not add "unknown reference" noise.
