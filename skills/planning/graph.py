@@ -59,6 +59,16 @@ def _constant_arrays(n_nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return indptr, ones, ids
 
 
+@lru_cache(maxsize=4)
+def _step_table(padded_width: int) -> np.ndarray:
+    """(256, 8) id steps: entry [m, k] is move k's step if bit k of m is set, else 0."""
+    steps = (MOVES_RC[:, 0] * padded_width + MOVES_RC[:, 1]).astype(np.int32)
+    bits = (np.arange(256)[:, None] >> np.arange(8)[None, :]) & 1
+    table = (bits * steps[None, :]).astype(np.int32)
+    table.flags.writeable = False
+    return table
+
+
 def build_grid_graph(passable: np.ndarray) -> GridGraph:
     """Directed 8-connected graph over the passable cells (edge data = 1.0)."""
     if passable.ndim != 2:
@@ -71,14 +81,17 @@ def build_grid_graph(passable: np.ndarray) -> GridGraph:
     padded = np.zeros((ph, pw), dtype=bool)
     padded[1:-1, 1:-1] = passable
     indptr, ones, ids = _constant_arrays(n_nodes)
-    # indices[cell, k] = id of the cell move k reaches, or the cell itself where k is not allowed.
-    indices = np.zeros((ph, pw, 8), dtype=np.int32)
+    # One byte per cell: bit k set when move k is allowed from it.
+    moves = np.zeros((ph, pw), dtype=np.uint8)
+    inner = moves[1:-1, 1:-1]
     for k, (d_row, d_col) in enumerate(MOVES_RC):
         allowed = passable & padded[1 + d_row:ph - 1 + d_row, 1 + d_col:pw - 1 + d_col]
         if d_row and d_col:  # diagonal: both side cells passable too (no corner cutting)
             allowed &= padded[1 + d_row:ph - 1 + d_row, 1:-1] & padded[1:-1, 1 + d_col:pw - 1 + d_col]
-        np.multiply(allowed, np.int32(d_row * pw + d_col), out=indices[1:-1, 1:-1, k])
-    indices = indices.reshape(n_nodes, 8)
+        inner |= allowed.view(np.uint8) << np.uint8(k)
+    # Row m of the table holds the id steps of the moves in bit set m (0 = stay): one gather
+    # writes every node's eight edges contiguously, then the node's own id is added.
+    indices = np.take(_step_table(pw), moves.ravel(), axis=0)
     indices += ids
     graph = csr_array((ones, indices.ravel(), indptr), shape=(n_nodes, n_nodes))
     return GridGraph(graph, pw, (height, width))
