@@ -111,3 +111,33 @@ def test_commands_never_exceed_the_thesis_limits(law):
     commands, _, _ = drive(params, PROFILES["l_4m_3m"].path_xy)
     assert max(abs(c.speed_mps) for c in commands) <= params.max_speed_mps + 1e-12
     assert max(abs(c.yaw_rate_rps) for c in commands) <= params.max_yaw_rate_rps + 1e-12
+
+
+def test_thesis_law_on_the_l_stays_within_the_thesis_real_robot_error():
+    commands, errors, _ = drive(FollowerParams(law="thesis"), PROFILES["l_4m_3m"].path_xy)
+    assert commands[-1].done
+    assert errors.max() <= 0.17  # the thesis measured 17 cm on the real robot
+
+
+def test_done_is_latched_with_zero_command_until_a_new_path():
+    follower = CarrotFollower()
+    at_goal = follower.update((4.98, 0.0, 0.0), STRAIGHT, DT_S)
+    assert at_goal.done and (at_goal.speed_mps, at_goal.yaw_rate_rps) == (0.0, 0.0)
+    assert follower.update((4.5, 0.0, 0.0), STRAIGHT, DT_S).done
+    fresh = follower.update((4.5, 0.0, 0.0), np.array([[4.5, 0.0], [6.0, 0.0]]), DT_S)
+    assert not fresh.done and fresh.speed_mps > 0.0
+
+
+def test_rpp_turns_on_the_spot_before_driving_to_a_carrot_behind():
+    params = FollowerParams(law="rpp", smoothing_tau_s=0.0)
+    cmd = CarrotFollower(params).update((0.0, 0.0, math.radians(100.0)), STRAIGHT, DT_S)
+    assert cmd.speed_mps == 0.0 and cmd.yaw_rate_rps == pytest.approx(-params.max_yaw_rate_rps)
+
+
+def test_rpp_slows_down_on_a_tight_curve():
+    params = FollowerParams(law="rpp", smoothing_tau_s=0.0)
+    tight = np.array([[0.0, 0.0], [0.3, 0.0], [0.3, 2.0]])
+    straight = CarrotFollower(params).update((0.0, 0.0, 0.0), STRAIGHT, DT_S)
+    curve = CarrotFollower(params).update((0.2, 0.0, 0.0), tight, DT_S)
+    assert curve.speed_mps < straight.speed_mps
+    assert curve.yaw_rate_rps > 0.0
