@@ -60,8 +60,9 @@ class Sk8oDynamics:
 
     @property
     def state(self) -> RobotState:
-        return RobotState(self._t, self._x, self._y, self._yaw, self._v, self._w, self._a,
-                          self._pitch, self._pitch_rate, self._roll, self._roll_rate)
+        return RobotState(*(float(v) for v in (
+            self._t, self._x, self._y, self._yaw, self._v, self._w, self._a,
+            self._pitch, self._pitch_rate, self._roll, self._roll_rate)))
 
     def step(self, speed_ref_mps: float, yaw_rate_ref_rps: float, dt_s: float) -> RobotState:
         """Advance by ``dt_s`` with the references held constant; returns the new state."""
@@ -115,6 +116,16 @@ class Sk8oDynamics:
         """Camera angular velocity in the optical frame (small-angle body rates), for blur."""
         omega_body = np.array([self._roll_rate, self._pitch_rate, self._w])
         return self._T_body_camera[:3, :3].T @ omega_body
+
+    def block(self, x: float, y: float) -> None:
+        """An obstacle stops the robot: put it back at (x, y) with no forward speed.
+
+        The balancing loop sees the sudden stop as a hard brake, so the body pitches back.
+        """
+        self._x, self._y = float(x), float(y)
+        self._pitch_rate -= self._v / max(self.params.speed_tau_s, 1e-3) * 0.05
+        self._v = 0.0
+        self._a = 0.0
 
     def reset(self, pose: tuple[float, float, float]) -> None:
         """Put the robot at rest, upright, at ``pose`` (x, y, yaw); keeps the noise stream."""

@@ -1,0 +1,281 @@
+"""The simulator as a process: motor references in, RGB-D frames and ground truth out.
+
+:class:`SimCore` is the whole simulator as a pure step function (dynamics, collisions, render),
+used directly by tests, benchmarks and an in-process lockstep runner. :class:`SimNode` is the thin
+bus adapter: it subscribes ``cmd/motors`` (the references the arbiter sent, as the motor board
+would receive them) and publishes ``camera/rgbd``, ``sim/truth`` and ``clock`` on the sim clock.
+
+Two modes:
+- ``realtime``: steps every 1/15 s of the node's clock (a wall clock live);
+- ``lockstep``: owns a :class:`bus.clock.SimClock`, steps as fast as the consumers allow: after
+  publishing a frame it waits until a ``cmd/motors`` stamped at or after that frame arrives (the
+  loop perception -> executive -> arbiter has handled it), or a timeout, then advances the clock.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from bus.camera import D455_640x480, Intrinsics, RgbdFrame
+from bus.clock import Clock, SimClock, WallClock, nanoseconds
+from bus.geometry import invert_transform, pose2d_from_camera, quaternion_from_rotation
+from bus.node import Bus, Node, Received
+from sim.collision import footprint_collides, min_clearance_m
+from sim.dynamics import RobotState, Sk8oDynamics
+from sim.render import Renderer
+from sim.robot import RobotParams
+from sim.world import World
+
+log = logging.getLogger("sk8o.sim")
+
+MODES = ("realtime", "lockstep")
+CONTACT_RELEASE_M = 0.02  # clearance beyond the footprint that ends a contact
+
+
+@dataclass(frozen=True)
+class Truth:
+    """Ground truth after one step (world and map frame), and the collision record."""
+
+    stamp_ns: int
+    step: int
+    world: str
+    state: RobotState
+    T_world_camera: np.ndarray
+    T_map_camera: np.ndarray
+    robot_world: tuple[float, float, float]  # x_m, y_m, yaw_rad
+    robot_map: tuple[float, float, float]
+    in_collision: bool
+    collisions: int  # collision onsets so far
+    min_clearance_m: float
+
+
+def _command(motor_cmd: Any) -> tuple[float, float]:
+    """(speed_mps, yaw_rate_rps) from a MotorCommand-like object, a pair, or None (zero)."""
+    if motor_cmd is None:
+        return 0.0, 0.0
+    if hasattr(motor_cmd, "speed_mps"):
+        return float(motor_cmd.speed_mps), float(motor_cmd.yaw_rate_rps)
+    speed, yaw_rate = motor_cmd
+    return float(speed), float(yaw_rate)
+
+
+class SimCore:
+    """Dynamics + collisions + rendering as one deterministic step."""
+
+    def __init__(self, world: World, params: RobotParams | None = None,
+                 intrinsics: Intrinsics = D455_640x480, seed: int = 0, start_ns: int = 0) -> None:
+        self.world = world
+        self.params = params or RobotParams()
+        self.intrinsics = intrinsics
+        self.renderer = Renderer(world, intrinsics, seed=seed)
+        self.dynamics = Sk8oDynamics(self.params, world.start_pose, seed=seed)
+        self.T_map_world = invert_transform(world.T_world_map())
+        self.stamp_ns = int(start_ns)
+        self.steps = 0
+        self.collisions = 0
+        self.in_collision = False
+
+    def step(self, motor_cmd: Any, dt_s: float, render: bool = True) -> tuple[RgbdFrame | None, Truth]:
+        """Hold ``motor_cmd`` for ``dt_s``, stop at obstacles, then render the new view."""
+        speed, yaw_rate = _command(motor_cmd)
+        before = self.dynamics.state
+        state = self.dynamics.step(speed, yaw_rate, dt_s)
+        hit = footprint_collides(self.world, state.x, state.y, self.params.radius_m,
+                                 self.params.body_height_m)
+        if hit:
+            self.dynamics.block(before.x, before.y)
+        if hit and not self.in_collision:
+            self.collisions += 1
+            log.info("collision %d at (%.2f, %.2f)", self.collisions, state.x, state.y)
+        # Contact lasts until the robot has backed away a little, so pushing against an obstacle
+        # (blocked, creeping forward, blocked again) counts as one collision.
+        if hit:
+            self.in_collision = True
+        elif self.in_collision:
+            after = self.dynamics.state
+            self.in_collision = min_clearance_m(self.world, after.x, after.y, self.params.body_height_m) < (
+                self.params.radius_m + CONTACT_RELEASE_M)
+        self.steps += 1
+        self.stamp_ns += nanoseconds(dt_s)
+        frame = self.render() if render else None
+        return frame, self.truth()
+
+    def render(self) -> RgbdFrame:
+        """The camera frame at the current pose and time (blurred by the body's rotation)."""
+        omega = self.dynamics.angular_velocity_camera_rps()
+        frame = self.renderer.render(self.dynamics.T_world_camera(),
+                                     angular_rate_rps=float(np.linalg.norm(omega)),
+                                     stamp_ns=self.stamp_ns, angular_velocity_camera_rps=omega)
+        frame.frame_index = self.steps
+        return frame
+
+    def truth(self) -> Truth:
+        state = self.dynamics.state
+        T_world_camera = self.dynamics.T_world_camera()
+        T_map_camera = self.T_map_world @ T_world_camera
+        T_map_body = self.T_map_world @ self.dynamics.T_world_body()
+        yaw_map = float(np.arctan2(T_map_body[1, 0], T_map_body[0, 0]))
+        return Truth(
+            stamp_ns=self.stamp_ns, step=self.steps, world=self.world.name, state=state,
+            T_world_camera=T_world_camera, T_map_camera=T_map_camera,
+            robot_world=(state.x, state.y, state.yaw),
+            robot_map=(float(T_map_body[0, 3]), float(T_map_body[1, 3]), yaw_map),
+            in_collision=self.in_collision, collisions=self.collisions,
+            min_clearance_m=min_clearance_m(self.world, state.x, state.y, self.params.body_height_m)
+            - self.params.radius_m)
+
+
+# --- bus messages -----------------------------------------------------------------------------
+
+
+def _fill_transform(msg, T: np.ndarray) -> None:
+    msg.translation.x, msg.translation.y, msg.translation.z = (float(v) for v in T[:3, 3])
+    qx, qy, qz, qw = quaternion_from_rotation(T[:3, :3])
+    msg.rotation.x, msg.rotation.y, msg.rotation.z, msg.rotation.w = qx, qy, qz, qw
+
+
+def truth_to_msg(truth: Truth):
+    """sk8o.SimTruth of one step."""
+    from bus_schemas import sk8o_msgs_pb2 as m
+
+    msg = m.SimTruth()
+    msg.timestamp.FromNanoseconds(int(truth.stamp_ns))
+    msg.world = truth.world
+    msg.step = truth.step
+    msg.robot_world.x_m, msg.robot_world.y_m, msg.robot_world.yaw_rad = truth.robot_world
+    msg.robot_map.x_m, msg.robot_map.y_m, msg.robot_map.yaw_rad = truth.robot_map
+    _fill_transform(msg.t_world_camera, truth.T_world_camera)
+    _fill_transform(msg.t_map_camera, truth.T_map_camera)
+    s = truth.state
+    msg.speed_mps, msg.yaw_rate_rps = s.speed_mps, s.yaw_rate_rps
+    msg.pitch_rad, msg.pitch_rate_rps, msg.roll_rad = s.pitch_rad, s.pitch_rate_rps, s.roll_rad
+    msg.in_collision = truth.in_collision
+    msg.collisions = truth.collisions
+    msg.min_clearance_m = truth.min_clearance_m
+    return msg
+
+
+def frame_to_msg(frame: RgbdFrame, frame_id: str = "camera"):
+    """sk8o.RgbdFrame of a simulated frame (depth in millimetres)."""
+    from bus_schemas import sk8o_msgs_pb2 as m
+
+    intr = frame.intrinsics
+    msg = m.RgbdFrame()
+    msg.timestamp.FromNanoseconds(int(frame.stamp_ns))
+    msg.frame_id = frame_id
+    msg.intrinsics.width, msg.intrinsics.height = intr.width, intr.height
+    msg.intrinsics.fx, msg.intrinsics.fy = intr.fx, intr.fy
+    msg.intrinsics.cx, msg.intrinsics.cy = intr.cx, intr.cy
+    msg.intrinsics.distortion.extend(intr.distortion)
+    msg.colour_rgb8 = np.ascontiguousarray(frame.colour).tobytes()
+    msg.depth_u16 = np.ascontiguousarray(frame.depth_mm, dtype="<u2").tobytes()
+    msg.depth_scale_m = 0.001
+    msg.frame_index = int(frame.frame_index)
+    msg.source = "sim"
+    return msg
+
+
+# --- the node ---------------------------------------------------------------------------------
+
+
+class SimNode(Node):
+    """``cmd/motors`` -> :class:`SimCore` -> ``camera/rgbd`` + ``sim/truth`` (+ ``clock``)."""
+
+    def __init__(self, world: World, bus: Bus | None = None, clock: Clock | None = None,
+                 mode: str = "realtime", params: RobotParams | None = None,
+                 intrinsics: Intrinsics = D455_640x480, seed: int = 0, rate_hz: float = 15.0,
+                 command_timeout_s: float = 0.3, lockstep_timeout_s: float = 2.0,
+                 name: str = "sim") -> None:
+        if mode not in MODES:
+            raise ValueError(f"sim mode '{mode}' is not one of {', '.join(MODES)}")
+        if clock is None:
+            clock = SimClock() if mode == "lockstep" else WallClock()
+        if mode == "lockstep" and not isinstance(clock, SimClock):
+            raise ValueError("lockstep mode needs a SimClock it can advance")
+        super().__init__(name, bus, clock)
+        self.mode = mode
+        self.period_s = 1.0 / rate_hz
+        self.command_timeout_ns = nanoseconds(command_timeout_s)
+        self.lockstep_timeout_s = lockstep_timeout_s
+        self.core = SimCore(world, params, intrinsics, seed, start_ns=clock.now_ns())
+        self.stale_commands = 0
+        self.lockstep_timeouts = 0
+        self._cmd: tuple[float, float, int] | None = None  # speed, yaw rate, stamp
+        self._cmd_cond = threading.Condition()
+        self.subscribe("cmd/motors", self._on_motors)
+        for topic in ("camera/rgbd", "sim/truth", "clock"):
+            self.publisher(topic)
+
+    def _on_motors(self, received: Received) -> None:
+        with self._cmd_cond:
+            self._cmd = (received.msg.speed_mps, received.msg.yaw_rate_rps, received.stamp_ns)
+            self._cmd_cond.notify_all()
+
+    def current_command(self) -> tuple[float, float]:
+        """The newest motor references, or zero when none came within the command timeout."""
+        with self._cmd_cond:
+            cmd = self._cmd
+        if cmd is None:
+            return 0.0, 0.0
+        if self.clock.now_ns() - cmd[2] > self.command_timeout_ns:
+            self.stale_commands += 1
+            return 0.0, 0.0
+        return cmd[0], cmd[1]
+
+    def step_once(self) -> Truth:
+        """One period: step the core with the current command and publish what it produced."""
+        frame, truth = self.core.step(self.current_command(), self.period_s)
+        self.publish("camera/rgbd", frame_to_msg(frame), stamp_ns=frame.stamp_ns)
+        self.publish("sim/truth", truth_to_msg(truth), stamp_ns=truth.stamp_ns)
+        return truth
+
+    def _publish_clock(self) -> None:
+        from bus_schemas import sk8o_msgs_pb2 as m
+
+        tick = m.ClockTick(rate=0.0 if self.mode == "lockstep" else 1.0)
+        tick.now.FromNanoseconds(self.clock.now_ns())
+        self.publish("clock", tick)
+
+    def start(self) -> None:
+        """Real time: step every period on the node's clock, on a timer thread."""
+        if self.mode != "realtime":
+            raise RuntimeError("start() runs the real-time mode; use run_lockstep() in lockstep")
+        self.every(self.period_s, self.step_once, name="step")
+
+    def run_lockstep(self, steps: int, wait_for_command: bool = True) -> Truth | None:
+        """Advance ``steps`` periods as fast as the consumers answer; returns the last truth.
+
+        After each frame it waits (up to ``lockstep_timeout_s`` of wall time) for a ``cmd/motors``
+        stamped at or after the frame, then moves the sim clock to the next period.
+        """
+        if self.mode != "lockstep":
+            raise RuntimeError("run_lockstep() needs mode='lockstep'")
+        clock: SimClock = self.clock  # type: ignore[assignment]
+        truth = None
+        for _ in range(int(steps)):
+            if self.stop_event.is_set():
+                break
+            clock.set_ns(self.core.stamp_ns + nanoseconds(self.period_s))
+            self._publish_clock()
+            truth = self.step_once()
+            if wait_for_command and not self._wait_command_after(truth.stamp_ns):
+                self.lockstep_timeouts += 1
+        return truth
+
+    def _wait_command_after(self, stamp_ns: int) -> bool:
+        with self._cmd_cond:
+            return self._cmd_cond.wait_for(
+                lambda: self._cmd is not None and self._cmd[2] >= stamp_ns or self.stop_event.is_set(),
+                timeout=self.lockstep_timeout_s)
+
+    def stats(self) -> dict:
+        out = super().stats()
+        out["sim"] = {"steps": self.core.steps, "collisions": self.core.collisions,
+                      "stale_commands": self.stale_commands,
+                      "lockstep_timeouts": self.lockstep_timeouts}
+        return out
