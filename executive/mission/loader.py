@@ -210,23 +210,20 @@ class _Checker:
         return bindings
 
     def declaration(self, name: str, key_pos: Pos, decl: YValue, need_default: bool) -> _Binding | None:
-        is_declaration = isinstance(decl, YMap) and set(decl.values) != {"x", "y"}
-        if not is_declaration:
-            default = plain(decl)
-            if isinstance(default, str) and default.startswith("$"):
-                self.error(decl.pos, f"parameter '{name}' cannot refer to another parameter", key=name)
-                return None
-            fields: dict[str, Any] = {"default": default}
-            positions = {"default": decl.pos}
-        else:
-            assert isinstance(decl, YMap)
-            fields, positions = {}, {}
+        fields: dict[str, Any] = {}
+        positions: dict[str, Pos] = {}
+        if isinstance(decl, YMap) and set(decl.values) != {"x", "y"}:
             for key, pos, item in decl.items():
                 if key not in DECLARATION_KEYS:
                     self.unknown_key(key, pos, f"the declaration of parameter '{name}'", DECLARATION_KEYS)
                     continue
                 fields[key] = plain(item)
                 positions[key] = item.pos
+        else:  # short form: the value itself is the default
+            fields["default"], positions["default"] = plain(decl), decl.pos
+            if isinstance(fields["default"], str) and fields["default"].startswith("$"):
+                self.error(decl.pos, f"parameter '{name}' cannot refer to another parameter", key=name)
+                return None
         default = fields.get("default")
         type_name = fields.get("type")
         if type_name is None:
@@ -244,6 +241,10 @@ class _Checker:
                        expected="default: a value (override it with --set)")
             return None
         unit = fields.get("unit", _unit_of(name) if type_name not in ("point2", "points2") else "m")
+        if not isinstance(unit, str):
+            self.error(positions["unit"], f"'unit' of parameter '{name}' must be a string", key="unit",
+                       expected=", ".join(UNIT_SUFFIXES))
+            return None
         choices = fields.get("choices") or ()
         for key in ("min", "max"):
             bound = fields.get(key)
@@ -256,7 +257,7 @@ class _Checker:
             return None
         doc = fields.get("doc", "")
         try:
-            param = Param(name, type_name, unit=unit if isinstance(unit, str) else "", default=None,
+            param = Param(name, type_name, unit=unit, default=None,
                           min=fields.get("min"), max=fields.get("max"),
                           required=default is None, doc=doc if isinstance(doc, str) else "",
                           choices=tuple(choices))
