@@ -1,0 +1,93 @@
+"""Clocks: every node reads time here, never from time.time() directly.
+
+`WallClock` is live time. `SimClock` is advanced by the simulator (or a test) and wakes anyone waiting
+on it, so timers run on simulated time and tests need no sleeps. `ReplayClock` is a SimClock that
+follows the `clock` topic of a replay.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from abc import ABC, abstractmethod
+
+NS_PER_S = 1_000_000_000
+
+
+def seconds(ns: int) -> float:
+    return ns / NS_PER_S
+
+
+def nanoseconds(s: float) -> int:
+    return int(round(s * NS_PER_S))
+
+
+class Clock(ABC):
+    @abstractmethod
+    def now_ns(self) -> int: ...
+
+    def now_s(self) -> float:
+        return seconds(self.now_ns())
+
+    @abstractmethod
+    def wait_until(self, deadline_ns: int, stop: threading.Event, max_wait_s: float = 0.5) -> bool:
+        """Block until the clock reaches ``deadline_ns`` or ``stop`` is set.
+
+        Returns True when the deadline was reached. ``max_wait_s`` bounds one real wait so a stop
+        request is always noticed quickly.
+        """
+
+
+class WallClock(Clock):
+    def now_ns(self) -> int:
+        return time.time_ns()
+
+    def wait_until(self, deadline_ns: int, stop: threading.Event, max_wait_s: float = 0.5) -> bool:
+        while not stop.is_set():
+            remaining = seconds(deadline_ns - self.now_ns())
+            if remaining <= 0:
+                return True
+            stop.wait(min(remaining, max_wait_s))
+        return False
+
+
+class SimClock(Clock):
+    """Time that moves only when told to; waiters wake on every change."""
+
+    def __init__(self, start_ns: int = 0) -> None:
+        self._now_ns = int(start_ns)
+        self._cond = threading.Condition()
+
+    def now_ns(self) -> int:
+        with self._cond:
+            return self._now_ns
+
+    def set_ns(self, now_ns: int) -> None:
+        with self._cond:
+            if now_ns < self._now_ns:
+                raise ValueError(f"simulated time cannot go back ({now_ns} < {self._now_ns} ns)")
+            self._now_ns = int(now_ns)
+            self._cond.notify_all()
+
+    def advance_s(self, dt_s: float) -> int:
+        with self._cond:
+            self._now_ns += nanoseconds(dt_s)
+            self._cond.notify_all()
+            return self._now_ns
+
+    def wait_until(self, deadline_ns: int, stop: threading.Event, max_wait_s: float = 0.5) -> bool:
+        with self._cond:
+            while self._now_ns < deadline_ns:
+                if stop.is_set():
+                    return False
+                self._cond.wait(max_wait_s)
+            return True
+
+
+class ReplayClock(SimClock):
+    """Follows recorded time; may jump back when a replay loops or seeks."""
+
+    def set_ns(self, now_ns: int) -> None:
+        with self._cond:
+            self._now_ns = int(now_ns)
+            self._cond.notify_all()

@@ -1,0 +1,42 @@
+"""The bus envelope: stamp, per-topic sequence number and sender, carried in the Zenoh attachment.
+
+Keeping it out of the payload lets Foxglove well-known messages travel unchanged while every message
+still has a stamp and a sequence number (DESIGN.md section 4).
+"""
+
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass
+
+_HEAD = struct.Struct("<4sqQ")
+MAGIC = b"sk8o"
+
+
+class BadEnvelopeError(ValueError):
+    pass
+
+
+@dataclass(frozen=True)
+class Envelope:
+    stamp_ns: int
+    seq: int
+    sender: str = ""
+
+    def encode(self) -> bytes:
+        return _HEAD.pack(MAGIC, self.stamp_ns, self.seq) + self.sender.encode("utf-8")
+
+    @classmethod
+    def decode(cls, data: bytes | None) -> "Envelope":
+        if not data:
+            return cls(0, 0, "")
+        if len(data) < _HEAD.size:
+            raise BadEnvelopeError(f"attachment of {len(data)} bytes is shorter than the envelope")
+        magic, stamp_ns, seq = _HEAD.unpack_from(data)
+        if magic != MAGIC:
+            raise BadEnvelopeError("attachment is not an sk8o envelope")
+        try:
+            sender = data[_HEAD.size:].decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise BadEnvelopeError("sender name is not UTF-8") from exc
+        return cls(stamp_ns, seq, sender)

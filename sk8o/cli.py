@@ -1,0 +1,98 @@
+"""The `sk8o` command line.
+
+Each subcommand lives in its own module in `sk8o/commands/`, which defines
+`register(subparsers)`. Commands that a later piece of work fills in are listed in PLANNED and answer
+clearly that they are not available yet (exit status 2) until their module exists.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import pkgutil
+import sys
+
+import sk8o.commands as commands_pkg
+
+PLANNED = {
+    "sim": "run a mission in simulation with the full stack",
+    "run": "run a mission on the robot",
+    "validate": "check mission files",
+    "show": "print a mission's tree",
+    "replay": "re-publish a recording on the bus",
+    "inspect": "summarise a recording and its decision timeline",
+    "rerun": "re-execute the executive on a recording and compare decisions",
+    "plot": "draw a recording's run as a PNG",
+    "view": "Foxglove WebSocket view of the bus or a recording",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="sk8o",
+        description="Autonomy stack and mission executive of the SK8O wheel-legged robot.",
+        epilog="Run 'sk8o COMMAND --help' for a command's options. Bus options (--connect, --listen, "
+        "--mode, --robot, --bus-config) are shared by every command that talks to the bus.",
+    )
+    parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    registered: set[str] = set()
+    for info in sorted(pkgutil.iter_modules(commands_pkg.__path__), key=lambda i: i.name):
+        if info.name.startswith("_"):
+            continue
+        try:
+            module = importlib.import_module(f"sk8o.commands.{info.name}")
+        except Exception as exc:  # noqa: BLE001 - one broken command must not take the CLI down
+            _broken(sub, info.name, exc)
+            registered.add(info.name)
+            continue
+        register = getattr(module, "register", None)
+        if register is None:
+            continue
+        before = set(sub.choices)
+        register(sub)
+        registered |= set(sub.choices) - before
+    for name, what in PLANNED.items():
+        if name not in registered:
+            p = sub.add_parser(name, help=f"{what} (not available yet)", add_help=True)
+            p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+            p.set_defaults(func=_not_available(name, what))
+    return parser
+
+
+def _broken(sub: argparse._SubParsersAction, name: str, exc: Exception) -> None:
+    p = sub.add_parser(name.replace("_", "-"), help=f"(failed to load: {type(exc).__name__})")
+    p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
+
+    def run(args: argparse.Namespace) -> int:  # noqa: ARG001
+        print(f"sk8o {name}: this command failed to load: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
+
+    p.set_defaults(func=run)
+
+
+def _not_available(name: str, what: str):
+    def run(args: argparse.Namespace) -> int:  # noqa: ARG001
+        print(f"sk8o {name}: '{what}' is not available in this version yet.", file=sys.stderr)
+        return 2
+
+    return run
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING,
+                        format="%(levelname)s %(name)s: %(message)s")
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""One module per `sk8o` subcommand; each defines register(subparsers)."""
