@@ -174,8 +174,11 @@ class ArbiterNode(Node):
         super().__init__(name, bus, clock)
         self.core = Arbiter(limits, watchdog_s, manual_hold_s)
         self.period_ns = nanoseconds(1.0 / rate_hz)
+        # A check within half a check period of the publish time counts as on time, so timer
+        # jitter does not stretch a 66.7 ms period to the next check (83.3 ms).
+        self._slack_ns = nanoseconds(0.5 / check_hz)
+        self._next_pub_ns: int | None = None
         self._lock = threading.Condition()
-        self._last_pub_ns: int | None = None
         self._last_mode: Mode | None = None
         self._received: dict[str, int] = {"cmd/auto": 0, "cmd/manual": 0, "cmd/estop": 0}
         self.steps = 0
@@ -223,15 +226,16 @@ class ArbiterNode(Node):
         with self._lock:
             now_ns = self.clock.now_ns()
             out = self.core.output(now_ns)
-            due = (self._last_pub_ns is None or now_ns - self._last_pub_ns >= self.period_ns
-                   or out.mode != self._last_mode)
-            if due:
+            on_time = self._next_pub_ns is None or now_ns >= self._next_pub_ns - self._slack_ns
+            if on_time or out.mode != self._last_mode:
                 msg = m.MotorCommand(speed_mps=out.speed_mps, yaw_rate_rps=out.yaw_rate_rps,
                                      mode=int(out.mode), reason=out.reason, limited=out.limited)
                 msg.timestamp.FromNanoseconds(now_ns)
                 self.publish("cmd/motors", msg, stamp_ns=now_ns)
-                self._last_pub_ns = now_ns
                 self._last_mode = out.mode
+                if on_time:
+                    late = self._next_pub_ns is None or now_ns - self._next_pub_ns > self.period_ns
+                    self._next_pub_ns = (now_ns if late else self._next_pub_ns) + self.period_ns
             self.steps += 1
             self._lock.notify_all()
             return out
