@@ -4,22 +4,12 @@ import queue
 
 import pytest
 
-from bus import Bus, BusConfig, Node, SimClock, free_tcp_endpoint
+from bus import Bus, Node, SimClock
 from bus.clock import nanoseconds
 from bus_schemas import sk8o_msgs_pb2 as m
 from robot.arbiter import ArbiterLimits, ArbiterNode, Mode
 
 TIMEOUT_S = 5.0
-
-
-@pytest.fixture
-def buses():
-    """Two isolated peer sessions on one loopback endpoint: the arbiter's and the test's."""
-    endpoint = free_tcp_endpoint()
-    robot = "arbitertest"
-    with Bus(BusConfig.isolated(listen=endpoint, robot=robot)) as robot_bus, \
-            Bus(BusConfig.isolated(connect=endpoint, robot=robot)) as test_bus:
-        yield robot_bus, test_bus
 
 
 class Harness:
@@ -97,8 +87,8 @@ CHECK_S = 1.0 / 60.0
 
 
 @pytest.fixture
-def harness(buses):
-    h = Harness(*buses, check_hz=60.0, rate_hz=15.0)
+def harness(bus_pair):
+    h = Harness(*bus_pair, check_hz=60.0, rate_hz=15.0)
     yield h
     h.close()
 
