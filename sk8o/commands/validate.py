@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from executive.mission import validate_file
 
@@ -15,17 +16,27 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "validate", help="check mission files",
         description="Check mission files: YAML syntax, skills and their parameters, units, ranges, "
                     "$references and subtrees. Prints every error as file:line:column and exits 1 if any.")
-    parser.add_argument("files", nargs="+", metavar="FILE", help="mission YAML files")
+    parser.add_argument("files", nargs="+", metavar="FILE", help="mission YAML files (a folder: its *.yaml)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a mission parameter, e.g. --set goal.x=4.0 (repeatable)")
     parser.add_argument("-q", "--quiet", action="store_true", help="print errors only")
     parser.set_defaults(func=run)
 
 
+def _expand(paths: list[str]) -> list[str]:
+    """Files as given; a directory stands for the *.yaml files in it."""
+    files: list[str] = []
+    for path in paths:
+        folder = Path(path)
+        files += sorted(str(p) for p in folder.glob("*.yaml")) if folder.is_dir() else [path]
+    return files
+
+
 def run(args: argparse.Namespace) -> int:
     """Validate each file; 0 when all are valid, 1 when any has an error."""
     failed = 0
     total = 0
+    args.files = _expand(args.files)
     for file in args.files:
         errors = validate_file(file, args.overrides)
         for error in errors:

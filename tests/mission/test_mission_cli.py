@@ -45,6 +45,12 @@ def test_validate_prints_every_error_of_every_file_and_exits_one(capsys: pytest.
     assert "2 of 3 files have errors (6 in all)" in err
 
 
+def test_validate_of_a_folder_checks_every_mission_in_it(capsys: pytest.CaptureFixture[str]) -> None:
+    assert _run("validate", str(INVALID)) == 1
+    count = len(list(INVALID.glob("*.yaml")))
+    assert f"of {count} files have errors" in capsys.readouterr().err
+
+
 def test_validate_applies_set_overrides(capsys: pytest.CaptureFixture[str]) -> None:
     assert _run("validate", str(REACH_GOAL), "--set", "max_speed_mps=0.5") == 1
     assert "--set max_speed_mps=0.5: 0.5 m/s is above the maximum 0.25 m/s" in capsys.readouterr().err
