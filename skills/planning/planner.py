@@ -40,14 +40,17 @@ def snap_to_free(blocked: np.ndarray, rc: tuple[int, int], tolerance_cells: floa
 
 def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
               start_xy: tuple[float, float], goal_xy: tuple[float, float], *,
-              planner: str = "bfs", inflation_m: float = 0.2, inflation_shape: str = "square",
-              snap_tolerance_m: float = 0.3, use_known_free: bool = True, prune: bool = True,
+              planner: str = "bfs", inflation_m: float = 0.2, inflation_cells: int | None = None,
+              inflation_shape: str = "square", snap_tolerance_m: float = 0.3,
+              use_known_free: bool = True, allow_unknown: bool = True, prune: bool = True,
               clearance_reach_m: float = 0.5, clearance_weight: float = 2.0,
               blocked: np.ndarray | None = None) -> PlanResult:
     """Path from ``start_xy`` to ``goal_xy`` (map metres) through the inflated grid.
 
-    Obstacles (``classify`` OCCUPIED) grow by ``inflation_m`` (thesis: 0.2 m square) unless a
-    ready ``blocked`` mask is given. A start or goal inside that region moves to the nearest
+    Obstacles (``classify`` OCCUPIED) grow by ``inflation_cells`` if given, else by
+    ``inflation_m`` (thesis: 2 cells = 0.2 m, square), unless a ready ``blocked`` mask is given.
+    The search tries known-free cells first (``use_known_free``), then every cell that is not an
+    obstacle (``allow_unknown``). A start or goal inside that region moves to the nearest
     free cell within ``snap_tolerance_m`` or the request fails with that reason. A point outside
     the grid raises :class:`bus.gridmap.OutsideGridError`. ``planner`` is "bfs" (thesis, fewest
     moves) or "astar" (octile length plus clearance cost). ``path_xy`` holds the pruned
@@ -63,11 +66,12 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
     goal_rc = geometry.checked_cell(*goal_xy)
     classes = classify(grid_log_odds)
     if blocked is None:
-        radius_cells = int(round(inflation_m / geometry.cell_size_m))
+        radius_cells = (int(inflation_cells) if inflation_cells is not None
+                        else int(round(inflation_m / geometry.cell_size_m)))
         blocked = inflate(classes == OCCUPIED, radius_cells, inflation_shape)
     elif blocked.shape != geometry.shape:
         raise PlanningError(f"blocked shape {blocked.shape} != geometry shape {geometry.shape}")
-    known_free = (classes == FREE) if use_known_free else None
+    known_free = (classes == FREE) if use_known_free or not allow_unknown else None
 
     tolerance_cells = snap_tolerance_m / geometry.cell_size_m
     snapped = {}
@@ -79,11 +83,13 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
                                      f"free cell within {snap_tolerance_m:.2f} m")
 
     if planner == "bfs":
-        result = plan_bfs(blocked, known_free, snapped["start"], snapped["goal"])
+        result = plan_bfs(blocked, known_free, snapped["start"], snapped["goal"],
+                          allow_unknown=allow_unknown)
     else:
         cost = clearance_cost(blocked, geometry.cell_size_m, reach_m=clearance_reach_m,
                               weight=clearance_weight)
-        result = plan_astar(blocked, known_free, snapped["start"], snapped["goal"], cell_cost=cost)
+        result = plan_astar(blocked, known_free, snapped["start"], snapped["goal"], cell_cost=cost,
+                            allow_unknown=allow_unknown)
 
     notes = [f"{name} moved from {tuple(rc)} to {snapped[name]} out of an inflated obstacle"
              for name, rc in (("start", start_rc), ("goal", goal_rc)) if snapped[name] != rc]

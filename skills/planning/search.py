@@ -40,7 +40,7 @@ def path_length_cells(cells: np.ndarray) -> float:
 
 
 def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
-            start_rc: tuple[int, int], goal_rc: tuple[int, int]):
+            start_rc: tuple[int, int], goal_rc: tuple[int, int], allow_unknown: bool = True):
     """(name, passable mask) for each pass, in order. Start and goal count as known free."""
     not_blocked = ~blocked.astype(bool)
     if known_free is not None:
@@ -48,6 +48,8 @@ def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
         first[start_rc] = True
         first[goal_rc] = True
         yield PASS_KNOWN_FREE, first
+        if not allow_unknown:
+            return
     yield PASS_NOT_OBSTACLE, not_blocked
 
 
@@ -66,8 +68,17 @@ def _found(planner: str, pass_name: str, graph: GridGraph, nodes: np.ndarray,
                       length_cells=path_length_cells(cells), start_rc=start_rc, goal_rc=goal_rc)
 
 
-def _unreachable(planner: str, known_free: np.ndarray | None, start_rc, goal_rc) -> PlanResult:
-    searched = "known-free cells nor through " if known_free is not None else ""
+def _unreachable(planner: str, known_free: np.ndarray | None, start_rc, goal_rc,
+                 allow_unknown: bool = True) -> PlanResult:
+    if known_free is None:
+        searched = ""
+    elif allow_unknown:
+        searched = "known-free cells nor through "
+    else:
+        return PlanResult(False, planner,
+                          reason=f"goal {tuple(goal_rc)} unreachable from {tuple(start_rc)}: no route "
+                                 f"through known-free cells (unknown cells not allowed)",
+                          start_rc=start_rc, goal_rc=goal_rc)
     return PlanResult(False, planner,
                       reason=f"goal {tuple(goal_rc)} unreachable from {tuple(start_rc)}: no route "
                              f"through {searched}cells that are not obstacles",
@@ -75,11 +86,13 @@ def _unreachable(planner: str, known_free: np.ndarray | None, start_rc, goal_rc)
 
 
 def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
-             start_rc: tuple[int, int], goal_rc: tuple[int, int]) -> PlanResult:
+             start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
+             allow_unknown: bool = True) -> PlanResult:
     """Thesis BFS: fewest 8-connected moves, known-free cells first, then any unblocked cell.
 
     ``blocked`` is the inflated obstacle mask; ``known_free`` the cells the map has seen free
-    (None skips the first pass). The result's ``pass_used`` says which pass found the route.
+    (None skips the first pass); ``allow_unknown=False`` skips the second. The result's
+    ``pass_used`` says which pass found the route.
     """
     start_rc = (int(start_rc[0]), int(start_rc[1]))
     goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
@@ -87,7 +100,7 @@ def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
     failure = _blocked_endpoint(blocked, start_rc, goal_rc, "bfs")
     if failure is not None:
         return failure
-    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc):
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown):
         graph = build_grid_graph(passable)
         start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
         _, predecessors = breadth_first_order(graph.graph, start_node, directed=True,
@@ -95,7 +108,7 @@ def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
         nodes = walk_predecessors(predecessors, start_node, goal_node)
         if nodes is not None:
             return _found("bfs", pass_name, graph, nodes, start_rc, goal_rc)
-    return _unreachable("bfs", known_free, start_rc, goal_rc)
+    return _unreachable("bfs", known_free, start_rc, goal_rc, allow_unknown)
 
 
 def octile_cells(a_rc: tuple[int, int], b_rc: tuple[int, int]) -> float:
@@ -134,7 +147,7 @@ def _bounded_dijkstra(weighted: csr_array, start_node: int, goal_node: int,
 
 def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
                start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
-               cell_cost: np.ndarray | None = None) -> PlanResult:
+               cell_cost: np.ndarray | None = None, allow_unknown: bool = True) -> PlanResult:
     """Least-cost 8-connected path with octile move lengths and an optional per-cell cost.
 
     ``cell_cost`` (>= 0, e.g. from :func:`skills.planning.inflation.clearance_cost`) makes the
@@ -154,7 +167,7 @@ def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
     if failure is not None:
         return failure
     lower_bound = octile_cells(start_rc, goal_rc)
-    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc):
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown):
         graph = build_grid_graph(passable)
         start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
         predecessors = _bounded_dijkstra(_weighted(graph, cell_cost), start_node, goal_node,
@@ -162,4 +175,4 @@ def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
         nodes = walk_predecessors(predecessors, start_node, goal_node)
         if nodes is not None:
             return _found("astar", pass_name, graph, nodes, start_rc, goal_rc)
-    return _unreachable("astar", known_free, start_rc, goal_rc)
+    return _unreachable("astar", known_free, start_rc, goal_rc, allow_unknown)

@@ -87,3 +87,13 @@ def test_plan_round_trips_through_the_plan_path_message():
     again = type(msg).FromString(msg.SerializeToString())
     assert np.array_equal(msg_to_path(again), result.path_xy)
     assert (again.ok, again.planner, again.search_pass, again.plan_id) == (True, "bfs", "known_free", 4)
+
+
+def test_inflation_in_cells_overrides_metres():
+    grid = free_room()
+    put_wall(grid, 0.5, -1.0, 1.0)
+    # Start 0.3 m from the wall: free with 2 cells of inflation, inside it with 4 (no snap room).
+    thin = plan_path(grid, GEOMETRY, (0.2, 0.0), (2.0, 0.0), inflation_cells=2, snap_tolerance_m=0.0)
+    thick = plan_path(grid, GEOMETRY, (0.2, 0.0), (2.0, 0.0), inflation_cells=4, snap_tolerance_m=0.0)
+    assert thin.ok
+    assert not thick.ok and "start" in thick.reason

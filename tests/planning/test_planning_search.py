@@ -131,3 +131,13 @@ def test_astar_clearance_cost_pulls_the_path_off_a_wall():
     careful = plan_astar(blocked, None, start, goal, cell_cost=cost)
     assert plain.cells[:, 0].max() == 1
     assert careful.cells[:, 0].max() >= 3
+
+
+def test_without_unknown_fallback_a_route_through_unknown_fails_and_says_why():
+    blocked = np.zeros((5, 9), dtype=bool)
+    known_free = np.ones_like(blocked)
+    known_free[:, 4] = False
+    for planner in (plan_bfs, plan_astar):
+        result = planner(blocked, known_free, (2, 0), (2, 8), allow_unknown=False)
+        assert not result.ok
+        assert "unknown cells not allowed" in result.reason
