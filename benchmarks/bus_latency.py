@@ -1,0 +1,159 @@
+"""One-way latency and throughput between two processes: sk8o publish/subscribe vs raw Zenoh.
+
+Both sides read CLOCK_MONOTONIC (system-wide on Linux), so the receiver computes one-way latency from
+a send time the sender writes into the message. The sk8o path includes protobuf encoding, the
+envelope, registry decoding and the typed callback; raw Zenoh sends the same number of bytes.
+Run: python3 benchmarks/bus_latency.py [--count N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing as mp
+import struct
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+POSE_COUNT = 2000
+FRAME_COUNT = 150
+DEPTH_BYTES = 640 * 480 * 2  # 614 KB
+
+
+def _make_payload(kind: str, send_ns: int) -> bytes:
+    from bus_schemas import sk8o_msgs_pb2 as m
+
+    if kind == "pose":
+        msg = m.SlamPose(frame_id="map", yaw_rad=0.1, pitch_rad=0.02, roll_rad=0.0, source="slam")
+        msg.timestamp.FromNanoseconds(send_ns)
+        msg.t_map_camera.translation.x = 1.0
+        msg.t_map_camera.rotation.w = 1.0
+        msg.robot.x_m = 1.0
+        return msg
+    msg = m.RgbdFrame(frame_id="camera", depth_u16=bytes(DEPTH_BYTES), depth_scale_m=0.001)
+    msg.timestamp.FromNanoseconds(send_ns)
+    return msg
+
+
+def receiver(endpoint: str, mode: str, kind: str, count: int, results, ready) -> None:
+    import zenoh
+
+    from bus import Bus, BusConfig, Node
+
+    latencies: list[int] = []
+    done = threading.Event()
+    bus = Bus(BusConfig.isolated(listen=endpoint))
+    topic = "slam/pose" if kind == "pose" else "camera/rgbd"
+    if mode == "sk8o":
+        node = Node("bench-rx", bus)
+
+        def on_msg(r) -> None:
+            latencies.append(time.monotonic_ns() - r.msg.timestamp.ToNanoseconds())
+            if len(latencies) >= count:
+                done.set()
+
+        node.subscribe(topic, on_msg)
+    else:
+        def on_sample(sample) -> None:
+            data = sample.payload.to_bytes()
+            latencies.append(time.monotonic_ns() - struct.unpack_from("<q", data)[0])
+            if len(latencies) >= count:
+                done.set()
+
+        sub = bus.session.declare_subscriber(f"raw/{topic}", on_sample)  # noqa: F841
+    ready.set()
+    done.wait(120)
+    results.put(latencies)
+    bus.close()
+
+
+def sender(endpoint: str, mode: str, kind: str, count: int, rate_hz: float | None) -> float:
+    import zenoh
+
+    from bus import Bus, BusConfig, Node
+    from bus.wait import wait_for_match
+
+    bus = Bus(BusConfig.isolated(connect=endpoint))
+    topic = "slam/pose" if kind == "pose" else "camera/rgbd"
+    msg = _make_payload(kind, 0)  # built once: both paths pay only for sending it
+    if mode == "sk8o":
+        node = Node("bench-tx", bus)
+        pub = node.publisher(topic)
+        wait_for_match(pub)
+
+        def send() -> None:
+            msg.timestamp.FromNanoseconds(time.monotonic_ns())
+            pub.publish(msg)
+    else:
+        zpub = bus.session.declare_publisher(f"raw/{topic}", congestion_control=zenoh.CongestionControl.BLOCK)
+        matched = threading.Event()
+        listener = zpub.declare_matching_listener(lambda s: matched.set() if s.matching else None)
+        if not zpub.matching_status.matching:
+            matched.wait(10)
+
+        def send() -> None:  # raw: the same protobuf bytes behind an 8-byte send time
+            zpub.put(struct.pack("<q", time.monotonic_ns()) + msg.SerializeToString())
+    t0 = time.perf_counter()
+    period = 1.0 / rate_hz if rate_hz else 0.0
+    for i in range(count):
+        if period:
+            target = t0 + i * period
+            while time.perf_counter() < target:
+                time.sleep(max(0.0, min(0.002, target - time.perf_counter())))
+        elif kind == "pose":
+            time.sleep(0.0005)  # paced: measure latency, not queueing behind a burst
+        send()
+    elapsed = time.perf_counter() - t0
+    time.sleep(0.2)
+    bus.close()
+    return elapsed
+
+
+def run_case(mode: str, kind: str, count: int, rate_hz: float | None) -> dict:
+    from bus.config import free_tcp_endpoint
+
+    ctx = mp.get_context("spawn")
+    results = ctx.Queue()
+    ready = ctx.Event()
+    endpoint = free_tcp_endpoint()
+    rx = ctx.Process(target=receiver, args=(endpoint, mode, kind, count, results, ready))
+    rx.start()
+    ready.wait(30)
+    elapsed = sender(endpoint, mode, kind, count, rate_hz)
+    lat = np.array(results.get(timeout=180), dtype=float) / 1e6
+    rx.join(30)
+    warm = lat[min(len(lat) // 10, 20):]
+    return {"mode": mode, "kind": kind, "n": len(lat), "p50_ms": float(np.percentile(warm, 50)),
+            "p99_ms": float(np.percentile(warm, 99)), "rate_hz": len(lat) / elapsed}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--count", type=int, default=POSE_COUNT, help="pose messages per case")
+    args = parser.parse_args()
+    rows = []
+    for mode in ("raw", "sk8o"):
+        rows.append(run_case(mode, "pose", args.count, None))
+    for mode in ("raw", "sk8o"):
+        rows.append(run_case(mode, "depth15hz", FRAME_COUNT, 15.0))
+    for mode in ("raw", "sk8o"):
+        rows.append(run_case(mode, "depthmax", FRAME_COUNT, None))
+    print(f"{'case':<12} {'path':<6} {'n':>5} {'p50 ms':>8} {'p99 ms':>8} {'msg/s':>9}")
+    for r in rows:
+        print(f"{r['kind']:<12} {r['mode']:<6} {r['n']:>5} {r['p50_ms']:>8.3f} {r['p99_ms']:>8.3f} {r['rate_hz']:>9.1f}")
+    get = {(r["mode"], r["kind"]): r for r in rows}
+    overhead = get[("sk8o", "pose")]["p50_ms"] / get[("raw", "pose")]["p50_ms"] - 1.0
+    d15 = get[("sk8o", "depth15hz")]
+    dmax = get[("sk8o", "depthmax")]
+    print(f"pose p50 sk8o {get[('sk8o', 'pose')]['p50_ms'] * 1000:.0f} us vs raw "
+          f"{get[('raw', 'pose')]['p50_ms'] * 1000:.0f} us: +{overhead * 100:.0f} % (goal <= 20 %) | "
+          f"depth 15 Hz p99 {d15['p99_ms']:.2f} ms (goal < 5) | depth max {dmax['rate_hz']:.0f} frames/s")
+
+
+if __name__ == "__main__":
+    main()
