@@ -8,13 +8,13 @@
 mission:
   name: reach_goal
   description: Initialise the floor, map for 7.5 s standing still, then plan and drive to the goal.
-  world: room_with_boxes
+  world: blocked_route            # sim/worlds/blocked_route.yaml: the short route is blocked out of sight
 
 parameters:
   goal:
     type: point2
-    default: {x: 4.0, y: 0.0}
-    doc: goal in the map frame (x forward from the start pose, y left), metres
+    default: {x: 1.0, y: 5.5}
+    doc: goal in the map frame (x forward from the start pose, y left), metres; blocked_route's north_west
   max_speed_mps:
     type: float
     default: 0.25

@@ -5,6 +5,7 @@
 mission:
   name: waypoints
   description: Initialise, map, then visit three waypoints in order.
+  world: empty
 
 parameters:
   waypoints:

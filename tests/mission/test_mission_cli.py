@@ -58,9 +58,9 @@ def test_validate_applies_set_overrides(capsys: pytest.CaptureFixture[str]) -> N
 
 def test_show_prints_the_tree_and_writes_dot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     dot_file = tmp_path / "tree.dot"
-    assert _run("show", str(REACH_GOAL), "--dot", str(dot_file), "--set", "goal.y=1.5") == 0
+    assert _run("show", str(REACH_GOAL), "--dot", str(dot_file), "--set", "goal=[3.25, 1.5]") == 0
     out = capsys.readouterr().out
-    assert "└─ " in out and "set_goal  goal=(4, 1.5)" in out
+    assert "└─ " in out and "set_goal  goal=(3.25, 1.5)" in out
     assert "condition: stop_on_tracking_loss" in out
     dot = dot_file.read_text(encoding="utf-8")
     assert dot.startswith("digraph mission {") and dot.rstrip().endswith("}")

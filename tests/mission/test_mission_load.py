@@ -98,10 +98,11 @@ tree:
 
 
 def test_set_override_changes_a_point_field_and_reaches_the_tree() -> None:
+    default_y = load_mission(MISSIONS_DIR / "reach_goal.yaml").parameters["goal"]["y"]
     mission = load_mission(MISSIONS_DIR / "reach_goal.yaml", ["goal.x=2.5", "max_speed_mps=0.1"])
-    assert mission.parameters["goal"] == {"x": 2.5, "y": 0.0}
+    assert mission.parameters["goal"] == {"x": 2.5, "y": default_y}
     (set_goal,) = _find(mission, "set_goal")
-    assert set_goal.params["goal"] == {"x": 2.5, "y": 0.0}
+    assert set_goal.params["goal"] == {"x": 2.5, "y": default_y}
     (follow,) = _find(mission, "follow_carrot")
     assert follow.params["max_speed_mps"] == 0.1
 
