@@ -7,7 +7,7 @@ mission:
   world: lab
 
 parameters:
-  goal: {type: point2, default: {x: 5.5, y: 1.0}, doc: "beside the crate in the lab, map frame"}
+  goal: {type: point2, default: {x: 5.5, y: 1.0}, doc: "the free east side of the lab, map frame"}
   start: {type: point2, default: {x: 0.0, y: 0.0}, doc: the start pose is the map origin}
   max_speed_mps: {type: float, default: 0.2, min: 0.0, max: 0.25}
   leg_timeout_s: {type: float, default: 120.0, min: 1.0}
