@@ -59,6 +59,7 @@ class _Faces:
     disc: np.ndarray  # (F,) bool: a disc inscribed in the quad (cylinder caps)
     material: np.ndarray  # (F,) int slot in the atlas
     shiny: np.ndarray  # (F,) float invalid fraction, or -1 when not shiny
+    owner: list[str]  # name of the wall, box, cylinder or patch each face belongs to
 
 
 class Renderer:
@@ -79,6 +80,7 @@ class Renderer:
         faces = _build_faces(world, materials)
         self._faces = faces
         self._cylinders = _build_cylinders(world, materials)
+        self._cyl_corners = np.array([_box_corners(c["bbox"]) for c in self._cylinders]).reshape(-1, 8, 3)
         # One texture library for every world: surfaces differ by their seeded uv offsets.
         self._atlas = np.concatenate([material_levels(m, 0).reshape(-1)
                                       for m in materials]) if materials else np.zeros(1, np.uint32)
@@ -114,6 +116,7 @@ class Renderer:
         self._sentinel = f_total  # face id of "no surface": the last row of every table
         self._inv_dist = np.zeros(f_total + 1, np.float32)
         self._n_faces = len(faces.normal)
+        self._surface_names = list(faces.owner) + [c.name for c in world.cylinders]
         self._f_total = f_total
 
         # Noise tables, read at a random offset each frame.
@@ -121,7 +124,7 @@ class Renderer:
         n = h * w
         self._gauss = rng.standard_normal(2 * n).astype(np.float32)
         self._uniform = rng.random(2 * n, dtype=np.float32)
-        self._colour_noise = rng.integers(0, 2 * self.noise.colour_noise_levels + 1, (2 * n,),
+        self._colour_noise = rng.integers(0, 2 * self.noise.colour_noise_levels + 1, (2 * n * 3,),
                                           dtype=np.uint8)
         # Scratch buffers (the hot path writes into these instead of allocating).
         self._t = np.empty((h, w), np.float32)
@@ -153,6 +156,18 @@ class Renderer:
         colour = self._colour_effects(colour, offsets[3], angular_rate_rps, angular_velocity_camera_rps)
         return RgbdFrame(colour=colour, depth_mm=depth_mm, intrinsics=self.intrinsics,
                          stamp_ns=int(stamp_ns), meta={"source": "sim", "world": self.world.name})
+
+    def visible_surfaces(self, T_world_camera: np.ndarray) -> dict[str, int]:
+        """Pixels each named surface (wall, box, cylinder, patch, floor) covers in the view."""
+        T = np.asarray(T_world_camera, dtype=np.float64)
+        self._raycast(T[:3, :3], T[:3, 3])
+        counts = np.bincount(self._id.ravel().astype(np.intp), minlength=self._sentinel + 1)
+        out: dict[str, int] = {}
+        for face, count in enumerate(counts[:-1].tolist()):
+            if count:
+                name = self._surface_names[face]
+                out[name] = out.get(name, 0) + count
+        return out
 
     def true_depth_m(self, T_world_camera: np.ndarray) -> np.ndarray:
         """Noise-free z-depth in metres (inf where nothing is hit), for tests and scoring."""
@@ -186,17 +201,29 @@ class Renderer:
         corners_cam = (f.corners - o) @ R  # (F, 4, 3): world -> camera is R^T (p - o)
         num = np.einsum("ij,ij->i", f.normal, f.corners[:, 0, :] - o)  # n.(P0 - o)
         nR = (f.normal @ R).tolist()  # n . d = nR0 xn + nR1 yn + nR2
+        zc = corners_cam[:, :, 2]
         visible = ~(f.one_sided & (num >= -1e-9))
-        visible &= corners_cam[:, :, 2].max(axis=1) > NEAR_M
+        visible &= zc.max(axis=1) > NEAR_M
         visible &= np.abs(num) > 1e-6
+        # Faces wholly in front of the near plane: project and bound them all at once.
+        in_front = zc.min(axis=1) >= NEAR_M
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pu = corners_cam[:, :, 0] / zc * fx + cx
+            pv = corners_cam[:, :, 1] / zc * fy + cy
+        off_screen = in_front & ((pu.max(axis=1) < 0) | (pu.min(axis=1) > w - 1) |
+                                 (pv.max(axis=1) < 0) | (pv.min(axis=1) > h - 1))
+        visible &= ~off_screen
         num = num.tolist()
         mask = self._mask
         for i in np.flatnonzero(visible).tolist():
-            poly = _clip_near(corners_cam[i])
-            if poly is None:
-                continue
-            px = poly[:, 0] / poly[:, 2] * fx + cx
-            py = poly[:, 1] / poly[:, 2] * fy + cy
+            if in_front[i]:
+                px, py = pu[i], pv[i]
+            else:
+                poly = _clip_near(corners_cam[i])
+                if poly is None:
+                    continue
+                px = poly[:, 0] / poly[:, 2] * fx + cx
+                py = poly[:, 1] / poly[:, 2] * fy + cy
             c0 = max(int(math.floor(px.min())), 0)
             c1 = min(int(math.ceil(px.max())) + 1, w)
             r0 = max(int(math.floor(py.min())), 0)
@@ -220,13 +247,30 @@ class Renderer:
             win &= region.view(bool)
             win &= ti > 0
             self._write(ti, win, i, r0, r1, c0, c1, xs, ys, Au[i], Av[i], cu[i], cv[i])
-        for k, cyl in enumerate(self._cylinders):
-            i = self._n_faces + k
-            self._cast_cylinder(cyl, i, R, o, Au[i], Av[i], cu[i], cv[i])
+        if self._cylinders:
+            boxes = _project_boxes(self._cyl_corners, R, o, self.intrinsics)
+            for k, box in enumerate(boxes):
+                if box is not None:
+                    i = self._n_faces + k
+                    self._cast_cylinder(self._cylinders[k], i, box, R, o, Au[i], Av[i], cu[i], cv[i])
 
     def _write(self, ti: np.ndarray, win: np.ndarray, face: int, r0: int, r1: int, c0: int, c1: int,
                xs: np.ndarray, ys: np.ndarray, au: list, av: list, cu: float, cv: float) -> None:
         """Store depth, face id and texture coordinates where a surface is the nearest so far."""
+        count = int(np.count_nonzero(win))
+        if count == 0:
+            return
+        if count * 4 < win.size:
+            # Few winners in a large rectangle (a thin leg, a hidden face): work on them only.
+            rr, cc = np.nonzero(win)
+            tw = ti[rr, cc]
+            rows, cols = rr + r0, cc + c0
+            self._t[rows, cols] = tw
+            self._id[rows, cols] = face
+            xw, yw = xs[cc], ys[rr]
+            self._u[rows, cols] = (au[0] * xw + au[1] * yw + au[2]) * tw + cu
+            self._v[rows, cols] = (av[0] * xw + av[1] * yw + av[2]) * tw + cv
+            return
         np.copyto(self._t[r0:r1, c0:c1], ti, where=win)
         self._id[r0:r1, c0:c1][win] = face
         for coeff, const, buf in ((au, cu, self._u), (av, cv, self._v)):
@@ -235,16 +279,13 @@ class Renderer:
             uv += const
             np.copyto(buf[r0:r1, c0:c1], uv, where=win)
 
-    def _cast_cylinder(self, cyl: dict, face_id: int, R: np.ndarray, o: np.ndarray,
-                       au: list, av: list, cu: float, cv: float) -> None:
+    def _cast_cylinder(self, cyl: dict, face_id: int, box: tuple[int, int, int, int], R: np.ndarray,
+                       o: np.ndarray, au: list, av: list, cu: float, cv: float) -> None:
         """Side of a vertical cylinder: |(o + t d)_xy - c|^2 = r^2 on its screen rectangle."""
         ox, oy = float(o[0] - cyl["centre"][0]), float(o[1] - cyl["centre"][1])
         qc = ox * ox + oy * oy - cyl["radius"] ** 2
         if qc <= 0.0:
             return  # camera inside the cylinder: nothing sensible to draw
-        box = _project_box(cyl["bbox"], R, o, self.intrinsics)
-        if box is None:
-            return
         r0, r1, c0, c1 = box
         xs, ys = self._xn[c0:c1], self._yn[r0:r1]
         xn, yn = xs[None, :], ys[:, None]
@@ -336,10 +377,9 @@ class Renderer:
             else:
                 direction = np.array([1.0, 0.0])
             rgb = cv2.filter2D(rgb, -1, _line_kernel(length_px, direction))
-        n = self._h * self._w
-        noise = self._colour_noise[offset:offset + n].reshape(self._h, self._w)
-        noise3 = cv2.cvtColor(noise, cv2.COLOR_GRAY2RGB)
-        rgb = cv2.add(rgb, noise3)
+        n = self._h * self._w * 3
+        start = int(offset) * 3
+        rgb = cv2.add(rgb, self._colour_noise[start:start + n].reshape(self._h, self._w, 3))
         return cv2.subtract(rgb, np.full(3, nm.colour_noise_levels, np.float64))
 
 
@@ -392,38 +432,51 @@ def _fill_disc(region: np.ndarray, quad_cam: np.ndarray, c0: int, r0: int, fx: f
                        lineType=cv2.LINE_8, shift=4)
 
 
-def _project_box(bbox: np.ndarray, R: np.ndarray, o: np.ndarray,
-                 intr: Intrinsics) -> tuple[int, int, int, int] | None:
-    """Screen rectangle (r0, r1, c0, c1) covering an axis-aligned box (2x3 min/max), or None."""
+def _box_corners(bbox: np.ndarray) -> np.ndarray:
+    """(8, 3) corners of an axis-aligned box given as [[min xyz], [max xyz]]; corner i's bits
+    say which coordinates take the max (bit 0: x, bit 1: y, bit 2: z)."""
     lo, hi = bbox
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                        for z in (lo[2], hi[2])])
+    return np.array([[hi[0] if i & 1 else lo[0], hi[1] if i & 2 else lo[1], hi[2] if i & 4 else lo[2]]
+                     for i in range(8)])
+
+
+def _project_boxes(corners: np.ndarray, R: np.ndarray, o: np.ndarray,
+                   intr: Intrinsics) -> list[tuple[int, int, int, int] | None]:
+    """Screen rectangles (r0, r1, c0, c1) covering boxes given by (K, 8, 3) corners, or None."""
     cam = (corners - o) @ R
-    z = cam[:, 2]
-    if z.max() <= NEAR_M:
-        return None
-    if z.min() <= NEAR_M:
-        # Part of the box is behind the camera: the clipped hull can reach any image edge.
-        # Clip the 12 edges to the near plane and bound the result.
-        pts = [cam[z > NEAR_M]]
-        for i in range(8):
-            for j in (1, 2, 4):
-                if i & j:
-                    continue
-                a, b = cam[i], cam[i | j]
-                if (a[2] > NEAR_M) != (b[2] > NEAR_M):
-                    s = (NEAR_M - a[2]) / (b[2] - a[2])
-                    pts.append((a + s * (b - a))[None, :])
-        cam = np.concatenate(pts)
-    px = cam[:, 0] / cam[:, 2] * intr.fx + intr.cx
-    py = cam[:, 1] / cam[:, 2] * intr.fy + intr.cy
-    c0 = max(int(math.floor(px.min())), 0)
-    c1 = min(int(math.ceil(px.max())) + 1, intr.width)
-    r0 = max(int(math.floor(py.min())), 0)
-    r1 = min(int(math.ceil(py.max())) + 1, intr.height)
-    if c0 >= c1 or r0 >= r1:
-        return None
-    return r0, r1, c0, c1
+    z = cam[..., 2]
+    out: list[tuple[int, int, int, int] | None] = []
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pu = cam[..., 0] / z * intr.fx + intr.cx
+        pv = cam[..., 1] / z * intr.fy + intr.cy
+    zmin, zmax = z.min(axis=1), z.max(axis=1)
+    for k in range(len(corners)):
+        if zmax[k] <= NEAR_M:
+            out.append(None)
+            continue
+        if zmin[k] > NEAR_M:
+            px, py = pu[k], pv[k]
+        else:
+            # Part of the box is behind the camera: clip its 12 edges to the near plane.
+            c = cam[k]
+            pts = [c[z[k] > NEAR_M]]
+            for i in range(8):
+                for j in (1, 2, 4):
+                    if i & j:
+                        continue
+                    a, b = c[i], c[i | j]
+                    if (a[2] > NEAR_M) != (b[2] > NEAR_M):
+                        s = (NEAR_M - a[2]) / (b[2] - a[2])
+                        pts.append((a + s * (b - a))[None, :])
+            p = np.concatenate(pts)
+            px = p[:, 0] / p[:, 2] * intr.fx + intr.cx
+            py = p[:, 1] / p[:, 2] * intr.fy + intr.cy
+        c0 = max(int(math.floor(px.min())), 0)
+        c1 = min(int(math.ceil(px.max())) + 1, intr.width)
+        r0 = max(int(math.floor(py.min())), 0)
+        r1 = min(int(math.ceil(py.max())) + 1, intr.height)
+        out.append((r0, r1, c0, c1) if c0 < c1 and r0 < r1 else None)
+    return out
 
 
 # --- world -> faces ---------------------------------------------------------------------------
@@ -444,7 +497,7 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
     rows: list[dict] = []
 
     def add(corners, texture: str, seed: int, index: int, one_sided: bool, outward=None,
-            disc: bool = False, shiny: float = -1.0) -> None:
+            disc: bool = False, shiny: float = -1.0, owner: str = "") -> None:
         corners = np.asarray(corners, dtype=float)
         eu = corners[1] - corners[0]
         ev = corners[3] - corners[0]
@@ -455,15 +508,15 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
         rows.append(dict(corners=corners, normal=n, axis_u=eu / np.linalg.norm(eu),
                          axis_v=ev / np.linalg.norm(ev), offset_uv=_uv_offset(seed, index),
                          one_sided=one_sided, disc=disc, material=_material_slot(materials, texture),
-                         shiny=shiny))
+                         shiny=shiny, owner=owner))
 
     sx, sy = world.size_xy_m
     m = 2.0
     floor = [[-m, -m, 0], [sx + m, -m, 0], [sx + m, sy + m, 0], [-m, sy + m, 0]]
-    add(floor, "floor", world.seed, 1, True, outward=[0, 0, 1])
+    add(floor, "floor", world.seed, 1, True, outward=[0, 0, 1], owner="floor")
     hc = world.ceiling_height_m
     ceiling = [[-m, -m, hc], [sx + m, -m, hc], [sx + m, sy + m, hc], [-m, sy + m, hc]]
-    add(ceiling, "ceiling", world.seed, 2, True, outward=[0, 0, -1])
+    add(ceiling, "ceiling", world.seed, 2, True, outward=[0, 0, -1], owner="ceiling")
 
     for wall in world.walls:
         for k, (a, b) in enumerate(zip(wall.points_xy[:-1], wall.points_xy[1:])):
@@ -471,7 +524,7 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
                 continue
             h = wall.height_m
             add([[a[0], a[1], 0], [b[0], b[1], 0], [b[0], b[1], h], [a[0], a[1], h]],
-                wall.texture, wall.texture_seed, k, False)
+                wall.texture, wall.texture_seed, k, False, owner=wall.name)
 
     for box in world.boxes:
         c, s = math.cos(box.yaw_rad), math.sin(box.yaw_rad)
@@ -485,12 +538,12 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
             a, b = xy[k], xy[(k + 1) % 4]
             quad = [[a[0], a[1], z0], [b[0], b[1], z0], [b[0], b[1], z1], [a[0], a[1], z1]]
             add(quad, box.texture, box.texture_seed, k, True,
-                outward=np.mean(quad, axis=0) - centre)
+                outward=np.mean(quad, axis=0) - centre, owner=box.name)
         top = [[p[0], p[1], z1] for p in xy]
-        add(top, box.texture, box.texture_seed, 4, True, outward=[0, 0, 1])
+        add(top, box.texture, box.texture_seed, 4, True, outward=[0, 0, 1], owner=box.name)
         if z0 > 1e-6:
             add([[p[0], p[1], z0] for p in xy], box.texture, box.texture_seed, 5, True,
-                outward=[0, 0, -1])
+                outward=[0, 0, -1], owner=box.name)
 
     for cyl in world.cylinders:
         cxy, r = cyl.centre_xy, cyl.radius_m
@@ -499,7 +552,8 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
                 continue
             quad = [[cxy[0] - r, cxy[1] - r, z], [cxy[0] + r, cxy[1] - r, z],
                     [cxy[0] + r, cxy[1] + r, z], [cxy[0] - r, cxy[1] + r, z]]
-            add(quad, cyl.texture, cyl.texture_seed, 10 + k, True, outward=[0, 0, up], disc=True)
+            add(quad, cyl.texture, cyl.texture_seed, 10 + k, True, outward=[0, 0, up], disc=True,
+                owner=cyl.name)
 
     for k, patch in enumerate(world.shiny):
         p0 = np.array(patch.p0_xy)
@@ -510,7 +564,7 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
         quad = [[a[0], a[1], patch.z_min_m], [b[0], b[1], patch.z_min_m],
                 [b[0], b[1], patch.z_max_m], [a[0], a[1], patch.z_max_m]]
         add(quad, "whiteboard", world.seed, 100 + k, True,
-            outward=[left[0], left[1], 0.0], shiny=patch.invalid_fraction)
+            outward=[left[0], left[1], 0.0], shiny=patch.invalid_fraction, owner=patch.name)
 
     def stack(key, dtype=float):
         return np.array([r[key] for r in rows], dtype=dtype)
@@ -518,7 +572,8 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
     return _Faces(corners=stack("corners"), normal=stack("normal"), axis_u=stack("axis_u"),
                   axis_v=stack("axis_v"), offset_uv=stack("offset_uv"),
                   one_sided=stack("one_sided", bool), disc=stack("disc", bool),
-                  material=stack("material", np.int64), shiny=stack("shiny"))
+                  material=stack("material", np.int64), shiny=stack("shiny"),
+                  owner=[r["owner"] for r in rows])
 
 
 def _build_cylinders(world: World, materials: list[str]) -> list[dict]:

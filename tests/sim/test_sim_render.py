@@ -159,3 +159,13 @@ def test_thin_chair_legs_appear_in_depth():
     # The leg (4 cm at 1.5 m, about 10 px wide) sits in the middle of the image.
     row = depth[240, 300:340]
     assert np.nanmin(row) == pytest.approx(1.5 - leg.radius_m, abs=0.01)
+
+
+def test_blocked_route_blockage_is_hidden_at_start_and_seen_after_turning_north():
+    world = load_world("blocked_route")
+    renderer = Renderer(world, D455_640x480.scaled(320, 240), seed=0)
+    at_start = renderer.visible_surfaces(camera_pose_at(*world.start_pose))
+    assert "blockage" not in at_start and "divider_mid" in at_start
+    x, y, _ = world.start_pose
+    turned = renderer.visible_surfaces(camera_pose_at(x, y, math.radians(90.0)))
+    assert turned.get("blockage", 0) > 1000, "turning towards the west gap reveals the blockage"
