@@ -133,8 +133,10 @@ def _bounded_dijkstra(weighted: csr_array, start_node: int, goal_node: int,
                       lower_bound: float) -> np.ndarray:
     """Dijkstra that stops at a cost limit, widened until the goal is inside it.
 
-    The octile distance is a lower bound of the true cost, so the first search covers a ring of
-    about the goal's distance (as A* with that heuristic would) instead of the whole grid.
+    The octile distance is a lower bound of the path cost, so the first search covers a disc of
+    about the path's cost around the start instead of the whole grid. A* proper would cover
+    less, but scipy has none, and Dijkstra on A*'s reduced costs measured slower here (its many
+    near-zero ties): benchmarks/planning.py keeps the honest figure.
     """
     limit = 1.5 * lower_bound + 2.0
     while True:
