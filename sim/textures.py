@@ -20,8 +20,10 @@ LEVELS = 4  # footprint of 1, 2, 4, 8 texels per pixel
 
 
 def _noise(rng: np.random.Generator, size: int, cells: int, amplitude: float) -> np.ndarray:
-    """Smooth value noise: a coarse random grid resized up with cubic interpolation."""
-    coarse = rng.uniform(-amplitude, amplitude, (cells, cells, 3)).astype(np.float32)
+    """Smooth value noise, mostly brightness: a coarse random grid resized up (cubic)."""
+    coarse = rng.uniform(-amplitude, amplitude, (cells, cells, 1)) + rng.uniform(
+        -amplitude / 5, amplitude / 5, (cells, cells, 3))
+    coarse = coarse.astype(np.float32)
     return cv2.resize(coarse, (size, size), interpolation=cv2.INTER_CUBIC)
 
 
@@ -45,8 +47,12 @@ def _shapes(img: np.ndarray, rng: np.random.Generator, count: int, size_range: t
             cv2.line(img, (x, y), (x + dx, y + dy), colour, int(rng.integers(1, 4)))
 
 
-def _palette(rng: np.random.Generator, base: tuple[int, int, int], spread: int, count: int) -> np.ndarray:
-    return np.clip(np.array(base) + rng.integers(-spread, spread + 1, (count, 3)), 0, 255)
+def _palette(rng: np.random.Generator, base: tuple[int, int, int], spread: int, count: int,
+             hue: float = 0.3) -> np.ndarray:
+    """Colours around ``base``: mostly lighter and darker, with a little hue (1.0 = any hue)."""
+    light = rng.integers(-spread, spread + 1, (count, 1))
+    tint = rng.integers(-int(spread * hue), int(spread * hue) + 1, (count, 3))
+    return np.clip(np.array(base) + light + tint, 0, 255)
 
 
 def _draw_material(material: str, rng: np.random.Generator) -> np.ndarray:
@@ -75,7 +81,7 @@ def _draw_material(material: str, rng: np.random.Generator) -> np.ndarray:
         _shapes(img, rng, 900, (6, 40), _palette(rng, tuple(int(b) for b in base), 90, 16))
         _shapes(img, rng, 1500, (2, 6), _palette(rng, (60, 60, 60), 50, 8), "rc")
     elif material == "poster":
-        _shapes(img, rng, 2000, (4, 30), _palette(rng, (128, 128, 128), 127, 24))
+        _shapes(img, rng, 2000, (4, 30), _palette(rng, (128, 128, 128), 110, 24, hue=0.8))
     elif material == "wood":
         rows = np.arange(n, dtype=np.float32)[:, None]
         grain = 18.0 * np.sin(rows * 0.35 + 3.0 * np.sin(np.arange(n)[None, :] * 0.02))
