@@ -279,3 +279,31 @@ class SimNode(Node):
                       "stale_commands": self.stale_commands,
                       "lockstep_timeouts": self.lockstep_timeouts}
         return out
+
+
+def serve(world: str | World, bus: Bus | None = None, mode: str = "realtime", seed: int = 0,
+          width: int = 640, height: int = 480, steps: int | None = None) -> int:
+    """Run the sim node until SIGINT/SIGTERM (or ``steps`` lockstep periods); exit status.
+
+    The body of ``sk8o node sim --world W``: ``world`` is a world name or YAML path.
+    """
+    from bus.node import install_signal_handlers
+    from sim.world import load_world
+
+    if isinstance(world, str):
+        world = load_world(world)
+    intrinsics = D455_640x480 if (width, height) == (640, 480) else D455_640x480.scaled(width, height)
+    node = SimNode(world, bus, mode=mode, intrinsics=intrinsics, seed=seed)
+    if mode == "realtime":
+        node.start()
+        node.spin()
+        return 0
+    install_signal_handlers(node.stop_event)
+    try:
+        while not node.stop_event.is_set():
+            node.run_lockstep(steps if steps is not None else 1_000_000)
+            if steps is not None:
+                break
+    finally:
+        node.close()
+    return 0

@@ -46,7 +46,7 @@ class WorldError(ValueError):
         super().__init__(f"{path}:{line}:{column}: {key}: {message}")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Wall:
     """A vertical wall along a polyline, from the floor up to ``height_m`` (zero thickness)."""
 
@@ -107,7 +107,7 @@ class ShinyPatch:
     invalid_fraction: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class World:
     """One room: geometry in the world frame, the robot's start pose and named goals."""
 
@@ -123,6 +123,10 @@ class World:
     cylinders: tuple[Cylinder, ...] = ()
     shiny: tuple[ShinyPatch, ...] = ()
     description: str = ""
+
+    @property
+    def shiny_patches(self) -> tuple[ShinyPatch, ...]:
+        return self.shiny
 
     def T_world_map(self) -> np.ndarray:
         """Map frame -> world frame: the map origin is the start pose on the floor."""

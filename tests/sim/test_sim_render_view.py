@@ -34,3 +34,11 @@ def test_sim_render_reports_a_bad_pose_and_world(tmp_path, capsys):
 def test_parse_pose_reads_yaw_in_degrees():
     x, y, yaw = sim_render.parse_pose("1.5,-2,90")
     assert (x, y) == (1.5, -2.0) and yaw == pytest.approx(1.5707963)
+
+
+def test_sk8o_cli_offers_sim_render(tmp_path):
+    from sk8o.cli import main
+
+    out = tmp_path / "corridor.png"
+    assert main(["sim-render", "corridor", "-o", str(out), "--width", "80", "--height", "60"]) == 0
+    assert cv2.imread(str(out)) is not None
