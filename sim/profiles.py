@@ -75,6 +75,40 @@ spin_30dps = DriveProfile(
 PROFILES: dict[str, DriveProfile] = {p.name: p for p in (straight_5m, l_4m_3m, circle_2m, spin_30dps)}
 
 
+# Where each drive fits: a world and a start pose (world frame, yaw in rad) whose whole reference
+# path keeps clear of obstacles (checked by the tests with path_clearance_m).
+RECOMMENDED_STARTS: dict[str, tuple[str, tuple[float, float, float]]] = {
+    "straight_5m": ("hall", (2.0, 10.0, 0.0)),
+    "l_4m_3m": ("hall", (2.0, 10.0, 0.0)),
+    "circle_2m": ("empty", (3.0, 1.0, 0.0)),
+    "spin_30dps": ("lab", (1.0, 3.0, 0.0)),
+}
+
+
+def path_in_world(profile: "str | DriveProfile", start_pose: tuple[float, float, float],
+                  step_m: float = 0.05) -> np.ndarray:
+    """The profile's reference path placed at ``start_pose`` (world frame), resampled every step_m."""
+    drive = get_profile(profile)
+    pts = drive.path_xy
+    if len(pts) > 1:
+        seg = np.diff(pts, axis=0)
+        lengths = np.hypot(seg[:, 0], seg[:, 1])
+        s = np.concatenate([[0.0], np.cumsum(lengths)])
+        samples = np.arange(0.0, s[-1] + 1e-9, step_m)
+        pts = np.stack([np.interp(samples, s, pts[:, 0]), np.interp(samples, s, pts[:, 1])], axis=1)
+    x0, y0, yaw = start_pose
+    c, s_ = math.cos(yaw), math.sin(yaw)
+    return np.stack([x0 + c * pts[:, 0] - s_ * pts[:, 1], y0 + s_ * pts[:, 0] + c * pts[:, 1]], axis=1)
+
+
+def path_clearance_m(world: World, profile: "str | DriveProfile",
+                     start_pose: tuple[float, float, float]) -> float:
+    """Smallest distance from the placed reference path to any obstacle (robot centre line)."""
+    from sim.collision import min_clearance_m
+
+    return min(min_clearance_m(world, float(x), float(y)) for x, y in path_in_world(profile, start_pose))
+
+
 def get_profile(profile: str | DriveProfile) -> DriveProfile:
     if isinstance(profile, DriveProfile):
         return profile

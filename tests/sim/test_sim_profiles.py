@@ -40,7 +40,7 @@ def test_straight_profile_drives_5_m_along_map_x():
 
 def test_l_profile_ends_near_its_reference_corner():
     world = load_world("hall")
-    frames = final_truth(world, l_4m_3m, start_pose=(2.0, 4.0, 0.0))
+    frames = final_truth(world, l_4m_3m, start_pose=(2.0, 10.0, 0.0))
     end = frames[-1][1][:3, 3]
     assert end[:2] == pytest.approx(l_4m_3m.path_xy[-1], abs=0.35)
 
@@ -77,3 +77,20 @@ def test_tum_reader_names_file_and_line_of_a_bad_row(tmp_path):
     path.write_text("# header\n0 0 0 0 0 0 0 1\n0.1 0 0\n")
     with pytest.raises(TumFormatError, match=rf"{path}:3:"):
         read_tum(path)
+
+
+def test_recommended_starts_keep_every_reference_path_clear_of_obstacles():
+    from sim.profiles import RECOMMENDED_STARTS, path_clearance_m
+    from sim.robot import RobotParams
+
+    assert set(RECOMMENDED_STARTS) == set(PROFILES)
+    for name, (world_name, start) in RECOMMENDED_STARTS.items():
+        clearance = path_clearance_m(load_world(world_name), name, start)
+        assert clearance > RobotParams().radius_m + 0.1, f"{name} in {world_name}: {clearance:.2f} m"
+
+
+def test_path_clearance_sees_an_obstacle_on_the_path():
+    from sim.profiles import path_clearance_m
+
+    lab = load_world("lab")  # the island desk stands 2.7 m ahead of the lab's start
+    assert path_clearance_m(lab, "straight_5m", lab.start_pose) < 0.0
