@@ -38,6 +38,10 @@ class Clock(ABC):
         """
 
 
+    def wake(self) -> None:
+        """Wake every waiter so it can notice a stop request (no-op for live time)."""
+
+
 class WallClock(Clock):
     def now_ns(self) -> int:
         return time.time_ns()
@@ -74,6 +78,10 @@ class SimClock(Clock):
             self._now_ns += nanoseconds(dt_s)
             self._cond.notify_all()
             return self._now_ns
+
+    def wake(self) -> None:
+        with self._cond:
+            self._cond.notify_all()
 
     def wait_until(self, deadline_ns: int, stop: threading.Event, max_wait_s: float = 0.5) -> bool:
         with self._cond:

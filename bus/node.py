@@ -265,6 +265,7 @@ class Node:
 
     def close(self) -> None:
         self.stop_event.set()
+        self.clock.wake()
         for th in self._threads:
             th.join(timeout=2.0)
         for c in self._closables:

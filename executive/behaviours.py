@@ -1,0 +1,114 @@
+"""Tree nodes that py_trees does not ship in the form sk8o needs.
+
+py_trees' own Timeout reads the wall clock; these read the executive's clock (through the context) so
+a tick stays a pure function of its inputs. `Guard` ticks a condition before its child every tick and
+halts the child the moment the condition is not SUCCESS.
+"""
+
+from __future__ import annotations
+
+import typing
+
+import py_trees
+from py_trees.common import Status
+
+from skills.context import ExecutiveContext
+
+
+class ClockTimeout(py_trees.decorators.Decorator):
+    """FAILURE (child halted) when the child is still RUNNING after ``duration_s`` of executive time."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, ctx: ExecutiveContext,
+                 duration_s: float) -> None:
+        super().__init__(name=name, child=child)
+        self.ctx = ctx
+        self.duration_ns = int(duration_s * 1e9)
+        self._start_ns = 0
+
+    def initialise(self) -> None:
+        self._start_ns = self.ctx.now_ns
+
+    def update(self) -> Status:
+        if self.decorated.status == Status.RUNNING and self.ctx.now_ns - self._start_ns >= self.duration_ns:
+            self.decorated.stop(Status.INVALID)
+            self.feedback_message = f"timed out after {self.duration_ns / 1e9:.1f} s"
+            return Status.FAILURE
+        self.feedback_message = self.decorated.feedback_message
+        return self.decorated.status
+
+
+class Rate(py_trees.behaviour.Behaviour):
+    """Ticks its child at most once per period; in between it reports the child's last status."""
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour, ctx: ExecutiveContext,
+                 period_s: float) -> None:
+        super().__init__(name)
+        self.ctx = ctx
+        self.period_ns = int(period_s * 1e9)
+        self.children = [child]
+        child.parent = self
+        self.decorated = child
+        self._next_ns = 0
+
+    def initialise(self) -> None:
+        self._next_ns = self.ctx.now_ns
+
+    def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
+        if self.status != Status.RUNNING:
+            self.initialise()
+        if self.ctx.now_ns >= self._next_ns:
+            self._next_ns += self.period_ns * max(1, (self.ctx.now_ns - self._next_ns) // self.period_ns + 1)
+            for node in self.decorated.tick():
+                yield node
+        self.status = self.decorated.status if self.decorated.status != Status.INVALID else Status.RUNNING
+        self.feedback_message = self.decorated.feedback_message
+        if self.status != Status.RUNNING:
+            self.stop(self.status)
+        yield self
+
+    def stop(self, new_status: Status = Status.INVALID) -> None:
+        if new_status == Status.INVALID and self.decorated.status != Status.INVALID:
+            self.decorated.stop(Status.INVALID)
+        super().stop(new_status)
+
+
+class Guard(py_trees.composites.Composite):
+    """Condition first, every tick; the child runs only while the condition is SUCCESS.
+
+    Condition RUNNING (e.g. waiting for relocalisation) or FAILURE halts a running child at once and
+    the guard reports the condition's status. This is how safety guards wrap the driving branch.
+    """
+
+    def __init__(self, name: str, condition: py_trees.behaviour.Behaviour,
+                 child: py_trees.behaviour.Behaviour) -> None:
+        super().__init__(name=name, children=[condition, child])
+
+    def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
+        condition, child = self.children
+        if self.status != Status.RUNNING:
+            for c in self.children:
+                if c.status != Status.INVALID:
+                    c.stop(Status.INVALID)
+            self.initialise()
+        for node in condition.tick():
+            yield node
+        if condition.status == Status.SUCCESS:
+            self.current_child = child
+            for node in child.tick():
+                yield node
+            new_status = child.status
+            self.feedback_message = child.feedback_message
+        else:
+            if child.status == Status.RUNNING:
+                child.stop(Status.INVALID)
+            self.current_child = condition
+            new_status = condition.status
+            self.feedback_message = f"held by {condition.name}: {condition.feedback_message}"
+        if new_status == Status.RUNNING:
+            self.status = new_status
+        else:
+            for c in self.children:
+                if c.status == Status.RUNNING:
+                    c.stop(Status.INVALID)
+            self.stop(new_status)
+        yield self

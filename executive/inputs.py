@@ -1,0 +1,60 @@
+"""Collecting the executive's inputs into one snapshot per tick (see skills.inputs.InputSnapshot)."""
+
+from __future__ import annotations
+
+import threading
+from typing import Iterable
+
+from bus.gridmap import BadGridError, msg_to_grid
+from bus.node import Node, Received
+from skills.inputs import GridView, InputSnapshot
+
+LATEST_TOPICS = ("slam/pose", "slam/tracking", "map/grid", "perception/floor", "perception/status")
+EVENT_TOPICS = ("executive/command",)
+INPUT_TOPICS = LATEST_TOPICS + EVENT_TOPICS
+
+
+class InputCollector:
+    """Builds snapshots from messages offered to it, by whoever delivers them.
+
+    Live, `BusInputs` offers messages from Zenoh subscribers; in lockstep simulation and in `sk8o rerun`
+    the driver offers them directly in a fixed order, which makes runs repeatable.
+    """
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._latest: dict[str, Received] = {}
+        self._commands: list[Received] = []
+        self._grid: GridView | None = None
+        self.bad_grids = 0
+
+    def offer(self, received: Received) -> None:
+        with self._lock:
+            if received.topic in EVENT_TOPICS:
+                self._commands.append(received)
+            else:
+                self._latest[received.topic] = received
+
+    def take(self, now_ns: int) -> InputSnapshot:
+        with self._lock:
+            latest = dict(self._latest)
+            commands = tuple(self._commands)
+            self._commands.clear()
+        grid_msg = latest.get("map/grid")
+        if grid_msg is not None and (self._grid is None or self._grid.seq != grid_msg.seq):
+            try:
+                log_odds, geometry = msg_to_grid(grid_msg.msg)
+                self._grid = GridView(log_odds, geometry, grid_msg.seq, grid_msg.stamp_ns)
+            except BadGridError:
+                self.bad_grids += 1
+                latest.pop("map/grid")
+        return InputSnapshot(now_ns=now_ns, latest=latest, commands=commands, grid=self._grid)
+
+
+class BusInputs(InputCollector):
+    """An InputCollector fed by the node's subscriptions."""
+
+    def __init__(self, node: Node, topics: Iterable[str] = INPUT_TOPICS) -> None:
+        super().__init__()
+        for t in topics:
+            node.subscribe(t, self.offer)

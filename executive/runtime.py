@@ -1,0 +1,159 @@
+"""The executive core: one tick of a mission tree from an input snapshot.
+
+`Executive.tick(snapshot)` handles operator commands, ticks the py_trees tree, catches any exception
+from a skill (zero command, mission FAILED, the executive keeps running) and returns what to publish.
+It reads no wall clock and no bus, so the same snapshots give the same results tick for tick.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import py_trees
+from py_trees.common import Status
+
+from bus_schemas import sk8o_msgs_pb2 as m
+from executive.builder import build_tree
+from skills.context import ExecutiveContext, TickOutputs
+from executive.inputs import InputSnapshot
+from executive.mission.model import Mission
+
+S = m.MissionStatus
+_TERMINAL = (S.SUCCEEDED, S.FAILED, S.ABORTED)
+
+
+@dataclass
+class TickResult:
+    tick: int
+    command: m.VelocityCommand
+    snapshot: m.TreeSnapshot
+    status: m.MissionStatus
+    status_changed: bool
+    outputs: TickOutputs = field(default_factory=TickOutputs)
+
+
+class Executive:
+    def __init__(self, mission: Mission, control_period_s: float = 1.0 / 15.0, autostart: bool = True) -> None:
+        self.mission = mission
+        self.ctx = ExecutiveContext(mission.name, control_period_s)
+        self.root = build_tree(mission.tree, self.ctx)
+        self.nodes = list(self.root.iterate())
+        self._ids = {id(b): i + 1 for i, b in enumerate(self.nodes)}
+        self._parents = {id(b): (self._ids[id(b.parent)] if b.parent is not None and id(b.parent) in self._ids
+                                 else 0) for b in self.nodes}
+        self.tick_count = 0
+        self.state = S.RUNNING if autostart else S.IDLE
+        self.reason = "started" if autostart else "waiting for start"
+        self._last_status_key: tuple | None = None
+
+    # --- operator ---------------------------------------------------------------------------------
+    def _apply_command(self, cmd: m.OperatorCommand) -> None:
+        a = cmd.action
+        who = cmd.sender or "operator"
+        if self.state in _TERMINAL and a != m.OperatorCommand.SET_GOAL:
+            return
+        if a == m.OperatorCommand.START and self.state == S.IDLE:
+            self.state, self.reason = S.RUNNING, f"started by {who}"
+        elif a == m.OperatorCommand.PAUSE and self.state == S.RUNNING:
+            self.state, self.reason = S.PAUSED, f"paused by {who}" + (f": {cmd.reason}" if cmd.reason else "")
+        elif a == m.OperatorCommand.RESUME and self.state == S.PAUSED:
+            self.state, self.reason = S.RUNNING, f"resumed by {who}"
+        elif a == m.OperatorCommand.ABORT:
+            self.state, self.reason = S.ABORTED, f"aborted by {who}" + (f": {cmd.reason}" if cmd.reason else "")
+            self._halt()
+        elif a == m.OperatorCommand.SET_GOAL:
+            self.ctx.blackboard.set("goal", (cmd.goal.x, cmd.goal.y))
+            self.ctx.blackboard.set("goal_source", who)
+
+    def _halt(self) -> None:
+        try:
+            self.root.stop(Status.INVALID)
+        except Exception as exc:  # noqa: BLE001 - a skill's terminate() failing must not stop the halt
+            self.reason += f" (halt error: {type(exc).__name__}: {exc})"
+
+    # --- tick ---------------------------------------------------------------------------------------
+    def tick(self, snapshot: InputSnapshot) -> TickResult:
+        self.tick_count += 1
+        ctx = self.ctx
+        ctx.inputs = snapshot
+        ctx.out = TickOutputs()
+        ctx.current_skill = None
+        for c in snapshot.commands:
+            self._apply_command(c.msg)
+        if self.state == S.RUNNING:
+            try:
+                self.root.tick_once()
+            except Exception as exc:  # noqa: BLE001 - the boundary: fail the mission, zero the command
+                skill = ctx.current_skill
+                where = f" '{skill.name}' ({skill.where})" if skill is not None else ""
+                self.state = S.FAILED
+                self.reason = f"exception in skill{where}: {type(exc).__name__}: {exc}"
+                ctx.out = TickOutputs()
+                self._halt()
+            else:
+                if self.root.status == Status.SUCCESS:
+                    self.state, self.reason = S.SUCCEEDED, "mission tree succeeded"
+                elif self.root.status == Status.FAILURE:
+                    self.state, self.reason = S.FAILED, _failure_reason(self.root)
+        if self.state != S.RUNNING:  # paused, finished or idle: the motors get zero
+            ctx.out.speed_mps = ctx.out.yaw_rate_rps = 0.0
+            ctx.out.command_source = "executive:" + S.State.Name(self.state).lower()
+        command = m.VelocityCommand(speed_mps=ctx.out.speed_mps, yaw_rate_rps=ctx.out.yaw_rate_rps,
+                                    source=ctx.out.command_source or "executive:idle")
+        command.timestamp.FromNanoseconds(snapshot.now_ns)
+        snap = self._snapshot(snapshot, command)
+        status = self._status(snapshot)
+        key = (status.state, status.reason, status.active_skill)
+        changed = key != self._last_status_key
+        self._last_status_key = key
+        return TickResult(self.tick_count, command, snap, status, changed, ctx.out)
+
+    def _snapshot(self, snapshot: InputSnapshot, command: m.VelocityCommand) -> m.TreeSnapshot:
+        snap = m.TreeSnapshot(tick=self.tick_count, mission=self.mission.name,
+                              root_status=self.root.status.name)
+        snap.timestamp.FromNanoseconds(snapshot.now_ns)
+        for b in self.nodes:
+            snap.nodes.add(id=self._ids[id(b)], parent_id=self._parents[id(b)], name=b.name,
+                           kind=getattr(b, "sk8o_kind", type(b).__name__), status=b.status.name,
+                           feedback=b.feedback_message or "")
+        for k, v in sorted(self.ctx.blackboard.take_changes().items()):
+            snap.blackboard_changes.add(key=k, value=v)
+        snap.inputs.extend(snapshot.refs())
+        snap.command.CopyFrom(command)
+        return snap
+
+    def _status(self, snapshot: InputSnapshot) -> m.MissionStatus:
+        st = m.MissionStatus(mission=self.mission.name, state=self.state, reason=self.reason,
+                             tick=self.tick_count, replans=self.ctx.counters["replans"])
+        st.timestamp.FromNanoseconds(snapshot.now_ns)
+        st.active_skill = _active_skill(self.root) if self.state == S.RUNNING else ""
+        goal = self.ctx.goal()
+        pose = snapshot.robot_xy_yaw()
+        if goal is not None:
+            st.goal.x, st.goal.y = goal
+            if pose is not None:
+                st.distance_to_goal_m = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
+        return st
+
+    @property
+    def finished(self) -> bool:
+        return self.state in _TERMINAL
+
+
+def _leaves(root: py_trees.behaviour.Behaviour):
+    return [b for b in root.iterate() if not b.children]
+
+
+def _active_skill(root) -> str:
+    running = [b.name for b in _leaves(root) if b.status == Status.RUNNING]
+    return ", ".join(running)
+
+
+def _failure_reason(root) -> str:
+    """The first failed leaf's own words: why the mission failed."""
+    for b in _leaves(root):
+        if b.status == Status.FAILURE:
+            text = b.feedback_message or "failed"
+            return f"{b.name}: {text}"
+    return "mission tree failed"

@@ -1,0 +1,113 @@
+"""What skills share during a tick: inputs, time, blackboard and the outputs they produce.
+
+Skills write their command, path and perception requests here; the executive publishes them after the
+tick. A tick that sets no command sends zero: the safe default (DESIGN.md section 7).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from bus_schemas import sk8o_msgs_pb2 as m
+from skills.inputs import InputSnapshot
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        return np.round(value, 3).tolist()
+    if isinstance(value, (float, np.floating)):
+        return round(float(value), 4)
+    if isinstance(value, (tuple, list)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    return value
+
+
+class Blackboard:
+    """Key-value state shared by skills, with the changes of each tick recorded for snapshots."""
+
+    def __init__(self) -> None:
+        self._data: dict[str, Any] = {}
+        self._changes: dict[str, str] = {}
+
+    def get(self, key: str, default: Any = None) -> Any:
+        return self._data.get(key, default)
+
+    def set(self, key: str, value: Any) -> None:
+        self._data[key] = value
+        self._changes[key] = json.dumps(_jsonable(value), sort_keys=True)
+
+    def delete(self, key: str) -> None:
+        if key in self._data:
+            del self._data[key]
+            self._changes[key] = "null"
+
+    def take_changes(self) -> dict[str, str]:
+        changes, self._changes = self._changes, {}
+        return changes
+
+    def as_json(self) -> dict[str, str]:
+        return {k: json.dumps(_jsonable(v), sort_keys=True) for k, v in sorted(self._data.items())}
+
+
+@dataclass
+class TickOutputs:
+    """What one tick produced; the executive publishes it in this order after the tick."""
+
+    speed_mps: float = 0.0
+    yaw_rate_rps: float = 0.0
+    command_source: str = ""
+    paths: list[m.PlannedPath] = field(default_factory=list)
+    perception: list[m.PerceptionControl] = field(default_factory=list)
+    logs: list[tuple[str, str]] = field(default_factory=list)
+
+
+class ExecutiveContext:
+    """Handed to every skill at construction; its `inputs` and `out` are replaced every tick."""
+
+    def __init__(self, mission_name: str = "", control_period_s: float = 1.0 / 15.0) -> None:
+        self.mission_name = mission_name
+        self.control_period_s = control_period_s
+        self.blackboard = Blackboard()
+        self.inputs = InputSnapshot(now_ns=0)
+        self.out = TickOutputs()
+        self.counters: dict[str, int] = {"replans": 0, "rate_pauses": 0, "tracking_stops": 0}
+        self.current_skill = None  # the skill being ticked (set by skills.base.Skill.tick)
+
+    @property
+    def now_ns(self) -> int:
+        return self.inputs.now_ns
+
+    @property
+    def now_s(self) -> float:
+        return self.inputs.now_ns / 1e9
+
+    def drive(self, speed_mps: float, yaw_rate_rps: float, source: str) -> None:
+        if not (math.isfinite(speed_mps) and math.isfinite(yaw_rate_rps)):
+            raise ValueError(f"{source} produced a non-finite command ({speed_mps}, {yaw_rate_rps})")
+        self.out.speed_mps = float(speed_mps)
+        self.out.yaw_rate_rps = float(yaw_rate_rps)
+        self.out.command_source = source
+
+    def request_perception(self, action: int, reason: str) -> None:
+        msg = m.PerceptionControl(action=action, reason=reason, requester="executive")
+        msg.timestamp.FromNanoseconds(self.now_ns)
+        self.out.perception.append(msg)
+
+    def publish_path(self, msg: m.PlannedPath) -> None:
+        self.out.paths.append(msg)
+
+    def log(self, level: str, text: str) -> None:
+        self.out.logs.append((level, text))
+
+    def goal(self) -> tuple[float, float] | None:
+        g = self.blackboard.get("goal")
+        return None if g is None else (float(g[0]), float(g[1]))

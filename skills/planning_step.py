@@ -1,0 +1,103 @@
+"""The planning step that the `plan` and `replan` skills share: plan, compare, adopt, publish.
+
+Pure glue between the executive's context and the planning library; the algorithms stay in
+skills/planning.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from bus.gridmap import OCCUPIED, OutsideGridError, classify
+from skills.context import ExecutiveContext
+from skills.inputs import GridView
+from skills.planning import PlanningError, inflate, plan_path, plan_to_msg
+
+# Cells of the path this close to the robot are not checked for blockage: the robot stands there, and
+# its own inflated neighbourhood may touch a wall it is driving along.
+_IGNORE_NEAR_ROBOT_M = 0.3
+
+
+def sample_path(path_xy: np.ndarray, step_m: float) -> np.ndarray:
+    """Points every ``step_m`` along a polyline (vertices included)."""
+    path_xy = np.asarray(path_xy, dtype=float).reshape(-1, 2)
+    if len(path_xy) < 2:
+        return path_xy
+    seg = np.diff(path_xy, axis=0)
+    lengths = np.linalg.norm(seg, axis=1)
+    s = np.concatenate([[0.0], np.cumsum(lengths)])
+    samples = np.arange(0.0, s[-1], step_m)
+    xs = np.interp(samples, s, path_xy[:, 0])
+    ys = np.interp(samples, s, path_xy[:, 1])
+    return np.vstack([np.stack([xs, ys], axis=1), path_xy[-1:]])
+
+
+def distance_to_path(pose: tuple[float, float, float], path_xy: np.ndarray) -> float:
+    pts = sample_path(path_xy, 0.05)
+    return float(np.min(np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1])))
+
+
+def remaining_length_m(pose: tuple[float, float, float], path_xy: np.ndarray) -> float:
+    pts = sample_path(path_xy, 0.05)
+    i = int(np.argmin(np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1])))
+    return float(np.linalg.norm(np.diff(pts[i:], axis=0), axis=1).sum())
+
+
+def blocked_mask(grid: GridView, params: dict[str, Any]) -> np.ndarray:
+    return inflate(classify(grid.log_odds) == OCCUPIED, int(params.get("inflation_cells", 2)))
+
+
+def path_blocked(grid: GridView, path_xy: np.ndarray, params: dict[str, Any],
+                 pose: tuple[float, float, float] | None = None) -> bool:
+    """True when the path crosses an inflated obstacle of ``grid`` (ahead of the robot)."""
+    pts = sample_path(path_xy, grid.geometry.cell_size_m / 2)
+    if pose is not None:
+        pts = pts[np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1]) > _IGNORE_NEAR_ROBOT_M]
+    if len(pts) == 0:
+        return False
+    rows, cols = grid.geometry.cell_of(pts[:, 0], pts[:, 1])
+    inside = grid.geometry.contains(rows, cols)
+    mask = blocked_mask(grid, params)
+    return bool(mask[rows[inside], cols[inside]].any())
+
+
+def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: dict[str, Any], *,
+              trigger: str, keep_unless_shorter_by_m: float | None = None) -> tuple[bool, str]:
+    """Plan from the current pose; adopt and publish the path. Returns (ok, what happened)."""
+    pose = ctx.inputs.robot_xy_yaw()
+    grid = ctx.inputs.grid
+    if goal is None:
+        return False, "no goal (set_goal or a goal parameter is needed)"
+    if pose is None:
+        return False, "no pose to plan from"
+    if grid is None:
+        return False, "no map yet"
+    try:
+        result = plan_path(grid.log_odds, grid.geometry, pose[:2], goal,
+                           planner=params.get("planner", "bfs"),
+                           inflation_cells=int(params.get("inflation_cells", 2)),
+                           allow_unknown=bool(params.get("allow_unknown", True)))
+    except (OutsideGridError, PlanningError) as exc:
+        return False, f"cannot plan: {exc}"
+    plan_id = int(ctx.blackboard.get("path_id", 0)) + 1
+    if not result.ok:
+        msg = plan_to_msg(result, pose[:2], goal, ctx.now_ns, plan_id=plan_id, trigger=trigger)
+        ctx.publish_path(msg)
+        return False, f"no path to ({goal[0]:.2f}, {goal[1]:.2f}): {result.reason}"
+    old = ctx.blackboard.get("path")
+    if keep_unless_shorter_by_m is not None and old is not None and not path_blocked(grid, old, params, pose):
+        old_left = remaining_length_m(pose, old)
+        if result.length_m > old_left - keep_unless_shorter_by_m:
+            return True, f"kept path ({old_left:.2f} m left; new {result.length_m:.2f} m not shorter by " \
+                         f"{keep_unless_shorter_by_m:.2f} m)"
+    ctx.blackboard.set("path", np.asarray(result.path_xy))
+    ctx.blackboard.set("path_id", plan_id)
+    if plan_id > 1:
+        ctx.counters["replans"] += 1
+    ctx.publish_path(plan_to_msg(result, pose[:2], goal, ctx.now_ns, plan_id=plan_id, trigger=trigger))
+    return True, f"path {plan_id}: {result.length_m:.2f} m via {result.pass_used} ({result.planner})"
+
+
+__all__ = ["distance_to_path", "path_blocked", "plan_once", "remaining_length_m", "sample_path"]
