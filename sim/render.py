@@ -29,6 +29,7 @@ from sim.world import World
 
 NEAR_M = 0.05  # clip plane for rasterising; depth below DEPTH_MIN_M is reported invalid anyway
 LIGHT_DIR = np.array([0.35, 0.55, 0.76]) / np.linalg.norm([0.35, 0.55, 0.76])
+THIN_CAP_RADIUS_M = 0.03  # cylinders thinner than this are drawn without end caps
 _FAR_M = 1.0e4  # depth buffer value where no surface is hit (reads the black sentinel face)
 _UV_BIAS = float(1 << 16)  # texels added so texture coordinates stay positive (clean wrap)
 
@@ -272,7 +273,7 @@ class Renderer:
             self._v[rows, cols] = (av[0] * xw + av[1] * yw + av[2]) * tw + cv
             return
         np.copyto(self._t[r0:r1, c0:c1], ti, where=win)
-        self._id[r0:r1, c0:c1][win] = face
+        np.copyto(self._id[r0:r1, c0:c1], np.int16(face), where=win)
         for coeff, const, buf in ((au, cu, self._u), (av, cv, self._v)):
             uv = (coeff[1] * ys + coeff[2])[:, None] + (coeff[0] * xs)[None, :]
             uv *= ti
@@ -547,6 +548,8 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
 
     for cyl in world.cylinders:
         cxy, r = cyl.centre_xy, cyl.radius_m
+        if r < THIN_CAP_RADIUS_M:
+            continue  # a leg's end is a few pixels at most, and under a seat or a table top
         for z, up, k in ((cyl.z_max_m, 1, 0), (cyl.z_min_m, -1, 1)):
             if up < 0 and z <= 1e-6:
                 continue
