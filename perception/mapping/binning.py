@@ -123,3 +123,28 @@ def _window_flat_index(x_m: np.ndarray, y_m: np.ndarray, window: GridGeometry) -
     flat *= np.int32(window.width)
     flat += col_f.astype(np.int32)
     return flat
+
+
+def suppress_range_smear(band_points: np.ndarray, camera_rc: tuple[float, float], ratio: float) -> np.ndarray:
+    """Copy of ``band_points`` without the cells that are depth-noise smear of a neighbour.
+
+    Depth noise moves points along the viewing ray, so one surface at 3 m spills 10-20 % of its
+    points into the cells just in front of and behind it. A cell holding less than ``ratio`` times
+    the points of its neighbour along the ray (towards or away from the camera) is such spill and
+    is dropped; a thin obstacle with a cell of its own, or a wall seen at a grazing angle (whose
+    neighbours along the ray hold about as many points), stays.
+    """
+    if ratio <= 0.0:
+        return band_points
+    h, w = band_points.shape
+    rows, cols = np.divmod(np.flatnonzero(band_points), w)  # only the few cells with points
+    angle = np.arctan2(rows + 0.5 - camera_rc[0], cols + 0.5 - camera_rc[1])
+    step_r = np.rint(np.sin(angle)).astype(np.int64)
+    step_c = np.rint(np.cos(angle)).astype(np.int64)
+    padded = np.pad(band_points, 1)
+    behind = padded[rows + 1 + step_r, cols + 1 + step_c]
+    front = padded[rows + 1 - step_r, cols + 1 - step_c]
+    spill = band_points[rows, cols] < np.float32(ratio) * np.maximum(behind, front)
+    out = band_points.copy()
+    out[rows[spill], cols[spill]] = 0.0
+    return out

@@ -18,8 +18,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
-from perception.mapping.binning import FrameBins
+from perception.mapping.binning import FrameBins, suppress_range_smear
 from perception.mapping.raycast import cast_free, select_rays
+
+
+def _margin_coeff(config, cell_size_m: float) -> float:
+    """Ray shortening in cells per cell^2 of length: sigmas * k * range_m^2 / cell = coeff * length_cells^2."""
+    return config.clear_margin_sigmas * config.depth_sigma_k_per_m * cell_size_m
 
 
 class MapFullError(RuntimeError):
@@ -84,6 +89,8 @@ class GrowingGrid:
 class CountConfig:
     noise_threshold_points: float = 40.0  # accumulated full-resolution points before a cell is occupied
     samples_per_cell: float = 2.5
+    clear_margin_sigmas: float = 2.0  # rays stop this many depth-noise sigmas short of their end
+    depth_sigma_k_per_m: float = 0.005  # D455: sigma = k * range^2 (2 % at 4 m)
 
 
 class CountGrid(GrowingGrid):
@@ -115,7 +122,8 @@ class CountGrid(GrowingGrid):
         counts += bins.band_points
         stop = counts >= self.config.noise_threshold_points
         rays = select_rays(np.flatnonzero(bins.seen), stop.shape[1], bins.camera_rc)
-        free = cast_free(stop, rays, bins.camera_rc, self.config.samples_per_cell)
+        free = cast_free(stop, rays, bins.camera_rc, self.config.samples_per_cell,
+                         _margin_coeff(self.config, bins.window.cell_size_m))
         self.layer("known_free")[rows, cols] |= free
         return {"rays": float(len(rays)), "free_cells": float(free.sum())}
 
@@ -138,7 +146,10 @@ class LogOddsConfig:
     clamp_min: float = LOGODDS_MIN
     clamp_max: float = LOGODDS_MAX
     samples_per_cell: float = 2.5
+    clear_margin_sigmas: float = 2.0  # rays stop this many depth-noise sigmas short of their end
+    depth_sigma_k_per_m: float = 0.005  # D455: sigma = k * range^2 (2 % at 4 m)
     stop_above: float | None = None  # cells already this certain also stop rays (None: only this frame's hits)
+    smear_ratio: float = 0.5  # drop hits with < this fraction of a neighbour's points along the ray (0: off)
 
 
 class LogOddsGrid(GrowingGrid):
@@ -158,12 +169,13 @@ class LogOddsGrid(GrowingGrid):
     def integrate(self, bins: FrameBins) -> dict[str, float]:
         c = self.config
         rows, cols = self.window_slice(bins)
-        hit = bins.band_points >= c.min_points
+        points = suppress_range_smear(bins.band_points, bins.camera_rc, c.smear_ratio)
+        hit = points >= c.min_points
         window = self.layer("log_odds")[rows, cols]
         stop = hit if c.stop_above is None else hit | (window > c.stop_above)
         rays = select_rays(np.flatnonzero(bins.seen), hit.shape[1], bins.camera_rc)
-        free = cast_free(stop, rays, bins.camera_rc, c.samples_per_cell)
-        delta = np.where(hit, np.minimum(bins.band_points * np.float32(c.hit_logodds / c.points_per_hit),
+        free = cast_free(stop, rays, bins.camera_rc, c.samples_per_cell, _margin_coeff(c, bins.window.cell_size_m))
+        delta = np.where(hit, np.minimum(points * np.float32(c.hit_logodds / c.points_per_hit),
                                          np.float32(c.max_hit_logodds)), np.float32(0.0))
         delta[free & ~hit] = c.miss_logodds
         window += delta

@@ -31,11 +31,13 @@ def select_rays(endpoints_flat: np.ndarray, width: int, origin_rc: tuple[float, 
 
 
 def cast_free(stop: np.ndarray, endpoints_flat: np.ndarray, origin_rc: tuple[float, float],
-              samples_per_cell: float = 2.5) -> np.ndarray:
+              samples_per_cell: float = 2.5, range_margin_coeff: float = 0.0) -> np.ndarray:
     """bool mask of the cells crossed by rays from ``origin_rc`` (fractional row, col) to the
     centres of ``endpoints_flat``, each ray ending just before its first ``stop`` cell.
 
     A ray's end cell is free unless it is a stop cell. Samples falling outside the array end the ray.
+    ``range_margin_coeff``: the last ``coeff * length_cells^2`` cells of a ray stay untouched, because
+    depth noise grows with range squared and a noisy end point may lie behind the surface it hit.
     """
     height, width = stop.shape
     free = np.zeros(stop.shape, dtype=bool)
@@ -44,7 +46,8 @@ def cast_free(stop: np.ndarray, endpoints_flat: np.ndarray, origin_rc: tuple[flo
     end_r, end_c = np.divmod(endpoints_flat, width)
     dr = end_r + 0.5 - origin_rc[0]
     dc = end_c + 0.5 - origin_rc[1]
-    samples = np.ceil(np.hypot(dr, dc) * samples_per_cell).astype(np.int64) + 1
+    length_cells = np.hypot(dr, dc)
+    samples = np.ceil(length_cells * samples_per_cell).astype(np.int64) + 1
     starts = np.zeros(len(samples), dtype=np.int64)
     np.cumsum(samples[:-1], out=starts[1:])
     ray = np.repeat(np.arange(len(samples)), samples)
@@ -57,6 +60,10 @@ def cast_free(stop: np.ndarray, endpoints_flat: np.ndarray, origin_rc: tuple[flo
     blocked = ~inside | stop.ravel()[flat]
     first_blocked = np.minimum.reduceat(np.where(blocked, step, np.iinfo(np.int64).max), starts)
     passable = step < first_blocked[ray]
+    if range_margin_coeff > 0.0:
+        kept = np.clip(1.0 - range_margin_coeff * length_cells, 0.0, 1.0)  # margin / length
+        last_step = np.floor((samples - 1) * kept).astype(np.int64)
+        passable &= step <= last_step[ray]
     free.ravel()[flat[passable]] = True
     return free
 

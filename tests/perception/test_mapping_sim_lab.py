@@ -173,3 +173,19 @@ def test_floor_initialisation_fails_clearly_facing_a_lab_wall() -> None:
     with pytest.raises(FloorNotFoundError) as error:
         estimate_floor(depth, INTR)
     assert "wall" in error.value.reason
+
+
+@pytest.mark.slow
+def test_l_drive_with_balancing_dynamics_matches_the_world() -> None:
+    """The sim's L profile (4 m + turn + 3 m) with pitch dynamics, blur noise and a turn in place."""
+    from sim.profiles import generate_sequence
+
+    world = dataclasses.replace(load_world("lab"), start_pose=(1.7, 1.7, 0.0))
+    mapper = Mapper(MapperConfig())
+    for frame, T_map_camera in generate_sequence(world, "l_4m_3m", INTR, seed=2):
+        mapper.integrate(frame, T_map_camera)
+    classes = classify(mapper.log_odds())
+    truth = world.occupancy(mapper.geometry)
+    observed = classes != UNKNOWN
+    assert (((classes == OCCUPIED) == truth) & observed).sum() / observed.sum() >= 0.95
+    assert false_obstacle_sizes(classes, truth).max(initial=0) <= 1
