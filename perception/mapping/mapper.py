@@ -101,6 +101,9 @@ class Mapper:
 
     def integrate(self, frame: RgbdFrame, T_map_camera: np.ndarray) -> dict[str, float]:
         """Add one frame seen from ``T_map_camera``; returns this frame's stage timings in ms."""
+        T_map_camera = np.asarray(T_map_camera, dtype=float)
+        if T_map_camera.shape != (4, 4) or not np.isfinite(T_map_camera).all():
+            raise ValueError(f"T_map_camera must be a finite 4x4 transform, got shape {T_map_camera.shape}")
         t0 = time.perf_counter()
         rays = self._ray_table(frame.intrinsics)
         band = self.config.band
