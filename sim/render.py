@@ -45,6 +45,7 @@ class NoiseModel:
     blur_min_px: float = 1.5  # no blur below this streak length
     depth_noise_per_rps: float = 2.0  # extra depth sigma factor per rad/s of angular rate
     shiny_extra_depth: tuple[float, float] = (0.25, 1.2)  # reflections look this much farther
+    stereo_baseline_m: float = 0.095  # D455: background just left of a near edge has no depth (0 = off)
 
 
 @dataclass
@@ -131,6 +132,7 @@ class Renderer:
         self._t = np.empty((h, w), np.float32)
         self._id = np.empty((h, w), np.int16)
         self._mask = np.zeros((h, w), np.uint8)
+        self._cols = np.arange(w, dtype=np.float32)[None, :]
         self._u = np.zeros((h, w), np.float32)  # texture coordinates in texels (biased > 0)
         self._v = np.zeros((h, w), np.float32)
 
@@ -350,6 +352,8 @@ class Renderer:
         valid &= t <= DEPTH_MAX_M  # beyond range (or nothing hit): no measurement, not noise
         valid &= z >= DEPTH_MIN_M
         valid &= z <= DEPTH_MAX_M
+        if nm.stereo_baseline_m > 0:
+            valid &= ~self._stereo_shadow(t, nm.stereo_baseline_m)
         if self._has_shiny:
             shiny = np.take(self._shiny, ids)
             is_shiny = shiny >= 0
@@ -365,6 +369,21 @@ class Renderer:
         depth = np.zeros((self._h, self._w), np.uint16)
         np.copyto(depth, z, where=valid, casting="unsafe")
         return depth
+
+    def _stereo_shadow(self, t: np.ndarray, baseline_m: float) -> np.ndarray:
+        """Pixels the right imager cannot see: depth is measured from the left imager, and a
+        surface just left of a nearer object's left edge is hidden from the right one.
+
+        A pixel at column x and depth z appears at x - fx B / z in the right image; it is hidden
+        when some pixel to its right lands at or left of that position.
+        """
+        shift = (self.intrinsics.fx * baseline_m) / t
+        right_x = self._cols - shift
+        # Smallest right-image position of everything strictly to the right of each pixel.
+        suffix_min = np.minimum.accumulate(right_x[:, ::-1], axis=1)[:, ::-1]
+        hidden = np.zeros(t.shape, bool)
+        np.less(suffix_min[:, 1:], right_x[:, :-1] - 0.5, out=hidden[:, :-1])
+        return hidden
 
     def _colour_effects(self, rgb: np.ndarray, offset: int, rate_rps: float,
                         omega_cam: np.ndarray | None) -> np.ndarray:

@@ -169,3 +169,21 @@ def test_blocked_route_blockage_is_hidden_at_start_and_seen_after_turning_north(
     x, y, _ = world.start_pose
     turned = renderer.visible_surfaces(camera_pose_at(x, y, math.radians(90.0)))
     assert turned.get("blockage", 0) > 1000, "turning towards the west gap reveals the blockage"
+
+
+def test_stereo_shadow_leaves_no_depth_just_left_of_a_near_box(tmp_path):
+    world = world_file(tmp_path, """\
+        boxes:
+          - {name: crate, centre: [3.0, 3.5], size: [0.5, 1.0], height_m: 0.8}
+        """)
+    intr = D455_640x480.scaled(320, 240)
+    T = level_camera(1.0, 3.0, 0.45)
+    truth = Renderer(world, intr, seed=0).true_depth_m(T)
+    row = int(intr.cy) + 10
+    edge = int(np.flatnonzero(truth[row] < 2.0)[0])  # left edge of the crate's front face
+    depth = Renderer(world, intr, seed=0).render(T).depth_mm[row]
+    expected_px = intr.fx * NoiseModel().stereo_baseline_m * (1 / 1.75 - 1 / 5.0)
+    gap = edge - 1 - int(np.flatnonzero(depth[:edge] > 0)[-1])
+    assert gap == pytest.approx(expected_px, abs=1.5)
+    plain = Renderer(world, intr, seed=0, noise=NoiseModel(stereo_baseline_m=0.0)).render(T)
+    assert (plain.depth_mm[row, edge - 4:edge] > 0).all()
