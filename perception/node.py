@@ -13,7 +13,6 @@ reads): it is what the tests drive. ``PerceptionNode`` is the thin bus adapter a
 
 from __future__ import annotations
 
-import logging
 import threading
 from dataclasses import dataclass, field
 
@@ -25,8 +24,6 @@ from bus.gridmap import UNKNOWN, classify, grid_to_msg
 from perception.floor import FloorAverager, FloorConfig, FloorEstimate, FloorNotFoundError
 from perception.mapping import Mapper, MapperConfig
 from perception.sources import frame_from_msg
-
-log = logging.getLogger("sk8o.perception")
 
 POSE_TOPICS = ("sim/truth", "slam/pose")
 
