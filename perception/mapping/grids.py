@@ -158,7 +158,9 @@ class LogOddsGrid(GrowingGrid):
     A cell with at least ``min_points`` in-band points this frame gets a hit proportional to its
     point count; every other cell that a ray from the camera crossed before the frame's first hit
     gets one miss. A cell hit this frame is never missed in the same frame, so a thin leg is
-    not erased by the rays that graze it.
+    not erased by the rays that graze it. Before that, cells that only hold the depth-noise spill
+    of a neighbouring surface are dropped (``smear_ratio``), and every ray stops
+    ``clear_margin_sigmas`` noise sigmas short of its end point.
     """
 
     def __init__(self, geometry: GridGeometry, config: LogOddsConfig | None = None, **grow) -> None:
