@@ -263,15 +263,16 @@ class SimNode(Node):
             clock.set_ns(self.core.stamp_ns + nanoseconds(self.period_s))
             self._publish_clock()
             truth = self.step_once()
-            if wait_for_command and not self._wait_command_after(truth.stamp_ns):
+            if wait_for_command and not self.wait_for_command(truth.stamp_ns, self.lockstep_timeout_s):
                 self.lockstep_timeouts += 1
         return truth
 
-    def _wait_command_after(self, stamp_ns: int) -> bool:
+    def wait_for_command(self, after_stamp_ns: int, timeout_s: float) -> bool:
+        """Block until a ``cmd/motors`` stamped at or after ``after_stamp_ns`` has arrived."""
         with self._cmd_cond:
             return self._cmd_cond.wait_for(
-                lambda: self._cmd is not None and self._cmd[2] >= stamp_ns or self.stop_event.is_set(),
-                timeout=self.lockstep_timeout_s)
+                lambda: self._cmd is not None and self._cmd[2] >= after_stamp_ns or self.stop_event.is_set(),
+                timeout=timeout_s)
 
     def stats(self) -> dict:
         out = super().stats()

@@ -116,3 +116,33 @@ def test_stale_motor_command_is_treated_as_zero(buses):
         assert sim.stale_commands == 1
     finally:
         sim.close()
+
+
+def test_realtime_mode_steps_on_the_node_clock_and_follows_motor_commands(buses):
+    from bus.clock import SimClock, nanoseconds
+
+    sim_bus, test_bus = buses
+    clock = SimClock(nanoseconds(10.0))
+    sim = SimNode(load_world("empty"), sim_bus, clock=clock, mode="realtime", intrinsics=SMALL)
+    driver = Node("driver", test_bus, clock)
+    truths: queue.Queue = queue.Queue()
+    driver.subscribe("sim/truth", lambda r: truths.put(r.msg))
+    try:
+        assert wait_for_match(sim.publisher("sim/truth"), TIMEOUT_S)
+        assert wait_for_match(driver.publisher("cmd/motors"), TIMEOUT_S)
+        driver.publish("cmd/motors", m.MotorCommand(speed_mps=0.25, mode=m.MotorCommand.AUTO))
+        assert sim.wait_for_command(after_stamp_ns=clock.now_ns(), timeout_s=TIMEOUT_S)
+        sim.start()
+        clock.advance_s(DT)
+        first = truths.get(timeout=TIMEOUT_S)
+        assert first.step == 1 and first.speed_mps > 0.0
+        speeds = []
+        for _ in range(15):  # past the command timeout with no new command: the sim stops it
+            clock.advance_s(DT)
+            speeds.append(truths.get(timeout=TIMEOUT_S).speed_mps)
+        assert speeds[-1] < speeds[0]
+        assert sim.stale_commands > 0
+    finally:
+        driver.close()
+        sim.close()
+
