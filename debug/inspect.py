@@ -1,0 +1,251 @@
+"""What a recording says about a run: topics, mission result, the decision timeline, the tree at T.
+
+The timeline puts every decision on one line with its time (seconds since the recording's first
+message): node status changes with the node's own feedback, mission state changes, tracking state
+changes, replans with their trigger, mapping pauses and resumes, watchdog and e-stop events. `tree_at`
+shows the whole tree at one instant with the blackboard and the inputs that tick saw, which answers
+"why did the robot do that at t = 12.3 s?".
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from bus.recording import RecordedMessage, RecordingError
+from bus_schemas import sk8o_msgs_pb2 as m
+from debug.scan import ScannedRecording, scan
+
+# Topics decoded for the timeline; everything else (camera frames, grids, poses) is only counted.
+TIMELINE_TOPICS = ("executive/tree", "executive/status", "slam/tracking", "plan/path", "perception/control",
+                   "cmd/motors", "cmd/estop")
+# Inputs a tick refers to, looked up when the tree at an instant is shown.
+INPUT_TOPICS = ("slam/pose", "slam/tracking", "map/grid", "perception/floor", "perception/status",
+                "executive/command")
+
+
+class NoTreeError(RecordingError):
+    """The recording holds no executive/tree snapshot at or before the asked instant."""
+
+
+@dataclass
+class Event:
+    t_s: float
+    kind: str  # node, mission, tracking, replan, mapping, watchdog, estop
+    text: str
+    tick: int = 0
+
+
+@dataclass
+class Inspection:
+    path: str
+    duration_s: float
+    topics: list[dict]
+    mission: str
+    mission_file: str
+    result: str
+    reason: str
+    ticks: int
+    events: list[Event] = field(default_factory=list)
+
+    def to_json(self) -> dict:
+        return asdict(self)
+
+
+def _state_name(enum, value: int) -> str:
+    try:
+        return enum.Name(value)
+    except ValueError:
+        return str(value)
+
+
+def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None) -> Inspection:
+    """Summary and decision timeline of a recording (finished or recovered)."""
+    rec = scanned or scan(path, TIMELINE_TOPICS)
+    events: list[Event] = []
+    node_status: dict[int, str] = {}
+    mission = result = reason = ""
+    last_state: int | None = None
+    last_tracking: int | None = None
+    last_mode: int | None = None
+    ticks = 0
+    for r in rec.messages:
+        t_s = rec.rel_s(r.log_time_ns)
+        if r.topic == "executive/tree":
+            snap = r.decode()
+            ticks += 1
+            mission = mission or snap.mission
+            for n in snap.nodes:
+                before = node_status.get(n.id)
+                if before != n.status:
+                    node_status[n.id] = n.status
+                    if before is None and n.status == "INVALID":
+                        continue
+                    text = f"{n.name}: {before or 'INVALID'} -> {n.status}"
+                    events.append(Event(t_s, "node", text + (f" ({n.feedback})" if n.feedback else ""),
+                                        snap.tick))
+        elif r.topic == "executive/status":
+            st = r.decode()
+            mission = st.mission or mission
+            result, reason = _state_name(m.MissionStatus.State, st.state), st.reason
+            if st.state != last_state:
+                events.append(Event(t_s, "mission", f"mission {result.lower()}: {st.reason}", st.tick))
+                last_state = st.state
+        elif r.topic == "slam/tracking":
+            tr = r.decode()
+            if tr.state != last_tracking:
+                name = _state_name(m.TrackingStatus.State, tr.state).lower()
+                events.append(Event(t_s, "tracking", f"tracking {name}" + (f": {tr.reason}" if tr.reason else "")
+                                    + f" ({tr.inliers} inliers)"))
+                last_tracking = tr.state
+        elif r.topic == "plan/path":
+            p = r.decode()
+            what = f"{p.length_m:.2f} m via {p.search_pass or '?'} ({p.planner})" if p.ok else f"failed: {p.reason}"
+            events.append(Event(t_s, "replan", f"plan {p.plan_id} [{p.trigger or 'unknown'}]: {what}"))
+        elif r.topic == "perception/control":
+            c = r.decode()
+            action = _state_name(m.PerceptionControl.Action, c.action)
+            label = {"PAUSE_MAPPING": "mapping paused", "RESUME_MAPPING": "mapping resumed",
+                     "INIT_FLOOR": "floor fit requested", "RESET_MAP": "map reset"}.get(action, action)
+            events.append(Event(t_s, "mapping", f"{label}: {c.reason}" if c.reason else label))
+        elif r.topic == "cmd/motors":
+            mc = r.decode()
+            if mc.mode != last_mode:
+                if mc.mode in (m.MotorCommand.WATCHDOG, m.MotorCommand.ESTOP) or last_mode in (
+                        m.MotorCommand.WATCHDOG, m.MotorCommand.ESTOP):
+                    mode = _state_name(m.MotorCommand.Mode, mc.mode)
+                    kind = "estop" if m.MotorCommand.ESTOP in (mc.mode, last_mode) else "watchdog"
+                    events.append(Event(t_s, kind, f"motors {mode.lower()}" + (f": {mc.reason}" if mc.reason else "")))
+                last_mode = mc.mode
+        elif r.topic == "cmd/estop":
+            e = r.decode()
+            events.append(Event(t_s, "estop", ("e-stop engaged" if e.engaged else "e-stop cleared")
+                                + (f" by {e.source}" if e.source else "") + (f": {e.reason}" if e.reason else "")))
+    topics = [{"topic": c.topic, "type": c.schema_name, "count": c.count, "rate_hz": round(c.rate_hz, 2),
+               "megabytes": round(c.bytes / 1e6, 3)} for c in sorted(rec.topics.values(), key=lambda c: c.topic)]
+    meta = rec.sk8o_metadata
+    return Inspection(str(rec.path), rec.duration_s, topics, mission, meta.get("mission", ""),
+                      result or "UNKNOWN", reason, ticks, events)
+
+
+@dataclass
+class TreeAt:
+    """The tree as one tick left it, and what that tick knew."""
+
+    t_s: float
+    tick: int
+    mission: str
+    root_status: str
+    command: dict
+    nodes: list[dict]
+    blackboard: dict[str, object]
+    changed_this_tick: list[str]
+    inputs: list[dict]
+
+    def to_json(self) -> dict:
+        return asdict(self)
+
+
+def tree_at(path: str | Path, t_s: float, scanned: ScannedRecording | None = None) -> TreeAt:
+    """The last tree snapshot at or before ``t_s`` seconds, with blackboard values and its inputs."""
+    rec = scanned or scan(path, ("executive/tree",) + INPUT_TOPICS)
+    blackboard: dict[str, object] = {}
+    chosen: RecordedMessage | None = None
+    chosen_snap = None
+    for r in rec.messages:
+        if r.topic != "executive/tree":
+            continue
+        if rec.rel_s(r.log_time_ns) > t_s + 1e-9:
+            break
+        snap = r.decode()
+        for kv in snap.blackboard_changes:
+            blackboard[kv.key] = _json_or_text(kv.value)
+        chosen, chosen_snap = r, snap
+    if chosen is None or chosen_snap is None:
+        raise NoTreeError(f"{rec.path}: no executive/tree snapshot at or before t = {t_s:.2f} s "
+                          f"(the recording spans 0 .. {rec.duration_s:.2f} s)")
+    inputs_by_ref = {(r.topic, r.seq): r for r in rec.messages if r.topic in INPUT_TOPICS}
+    tick_ns = chosen_snap.timestamp.ToNanoseconds()
+    inputs = []
+    for ref in chosen_snap.inputs:
+        found = inputs_by_ref.get((ref.topic, ref.seq & 0xFFFFFFFF))
+        inputs.append({"topic": ref.topic, "seq": ref.seq, "age_s": round((tick_ns - ref.stamp_ns) / 1e9, 3),
+                       "value": _describe_input(found) if found is not None else "(not in the recording)"})
+    nodes = [{"id": n.id, "parent_id": n.parent_id, "name": n.name, "kind": n.kind, "status": n.status,
+              "feedback": n.feedback} for n in chosen_snap.nodes]
+    c = chosen_snap.command
+    return TreeAt(rec.rel_s(chosen.log_time_ns), chosen_snap.tick, chosen_snap.mission, chosen_snap.root_status,
+                  {"speed_mps": c.speed_mps, "yaw_rate_rps": c.yaw_rate_rps, "source": c.source}, nodes,
+                  blackboard, [kv.key for kv in chosen_snap.blackboard_changes], inputs)
+
+
+def _json_or_text(value: str) -> object:
+    try:
+        return json.loads(value)
+    except ValueError:
+        return value
+
+
+def _describe_input(r: RecordedMessage) -> str:
+    msg = r.decode()
+    if r.topic == "slam/pose":
+        return (f"x {msg.robot.x_m:.2f} m, y {msg.robot.y_m:.2f} m, yaw {math.degrees(msg.robot.yaw_rad):.1f} deg; "
+                f"rates yaw {math.degrees(msg.yaw_rate_rps):.0f} pitch {math.degrees(msg.pitch_rate_rps):.0f} deg/s")
+    if r.topic == "slam/tracking":
+        state = _state_name(m.TrackingStatus.State, msg.state).lower()
+        return f"{state}" + (f" ({msg.reason})" if msg.reason else "") + f", {msg.inliers} inliers"
+    if r.topic == "map/grid":
+        rows = len(msg.data) // msg.row_stride if msg.row_stride else 0
+        return f"{msg.column_count}x{rows} cells of {msg.cell_size.x:.2f} m"
+    if r.topic == "perception/floor":
+        return (f"valid, camera {msg.camera_height_m:.3f} m above the floor" if msg.valid
+                else f"invalid: {msg.reason}")
+    if r.topic == "perception/status":
+        return "mapping " + ("on" if msg.mapping_enabled else f"paused ({msg.pause_reason})")
+    if r.topic == "executive/command":
+        return _state_name(m.OperatorCommand.Action, msg.action).lower() + (f" by {msg.sender}" if msg.sender else "")
+    return type(msg).__name__
+
+
+# --- text ---------------------------------------------------------------------------------------------
+def format_inspection(ins: Inspection) -> str:
+    lines = [f"recording  {ins.path}",
+             f"duration   {ins.duration_s:.2f} s, {ins.ticks} ticks",
+             f"mission    {ins.mission or '?'}" + (f" ({ins.mission_file})" if ins.mission_file else ""),
+             f"result     {ins.result}" + (f": {ins.reason}" if ins.reason else ""),
+             "", f"{'topic':<22} {'type':<26} {'count':>7} {'rate Hz':>8} {'MB':>8}"]
+    for t in ins.topics:
+        lines.append(f"{t['topic']:<22} {t['type']:<26} {t['count']:>7} {t['rate_hz']:>8.2f} {t['megabytes']:>8.2f}")
+    lines += ["", f"decision timeline ({len(ins.events)} events)"]
+    for e in ins.events:
+        tick = f"#{e.tick}" if e.tick else ""
+        lines.append(f"{e.t_s:9.3f} s {tick:>6}  {e.kind:<8} {e.text}")
+    return "\n".join(lines)
+
+
+def format_tree(tree: TreeAt) -> str:
+    c = tree.command
+    lines = [f"tree at t = {tree.t_s:.3f} s: tick {tree.tick} of {tree.mission}, root {tree.root_status}",
+             f"command  {c['speed_mps']:.3f} m/s, {math.degrees(c['yaw_rate_rps']):.1f} deg/s from {c['source']}",
+             ""]
+    children: dict[int, list[dict]] = {}
+    for n in tree.nodes:
+        children.setdefault(n["parent_id"], []).append(n)
+    stack = [(n, 0) for n in reversed(children.get(0, []))]
+    while stack:  # pre-order: a parent above its children, children in tick order
+        n, depth = stack.pop()
+        feedback = f"  - {n['feedback']}" if n["feedback"] else ""
+        lines.append(f"  {'  ' * depth}[{n['status']:<7}] {n['name']} ({n['kind']}){feedback}")
+        stack.extend((c, depth + 1) for c in reversed(children.get(n["id"], [])))
+    lines += ["", "blackboard (* = changed this tick)"]
+    for k, v in sorted(tree.blackboard.items()):
+        text = json.dumps(v)
+        if len(text) > 100:
+            text = text[:97] + "..."
+        lines.append(f"  {'*' if k in tree.changed_this_tick else ' '} {k} = {text}")
+    lines += ["", "inputs this tick saw"]
+    for i in tree.inputs:
+        lines.append(f"  {i['topic']:<18} seq {i['seq']:<6} age {i['age_s']:6.3f} s  {i['value']}")
+    return "\n".join(lines)
