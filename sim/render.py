@@ -6,8 +6,9 @@ Why it is built this way (the budget is 25 ms per 640x480 frame on one core):
   analytically on the face's screen rectangle only;
 - a pixel ray is ``R @ (xn[col], yn[row], 1)``, so any dot product with it is a row term plus a
   column term (broadcast, no per-pixel matrix product), and the ray parameter is the z-depth;
-- texturing is deferred: one pass over the final face-id buffer computes texture coordinates and
-  gathers colours from the packed texture atlas of :mod:`sim.textures`;
+- texture coordinates are linear along a ray too, so they are written with the depth on the
+  same rectangle; colours then come from one gather into the packed texture atlas of
+  :mod:`sim.textures` (mip level chosen from each pixel's footprint);
 - noise comes from tables drawn once, read at a per-frame offset chosen from (seed, stamp), so the
   same seed, pose and stamp give byte-identical frames in any order.
 
@@ -65,7 +66,10 @@ class _Faces:
 
 
 class Renderer:
-    """Renders RGB-D frames of ``world`` from camera poses ``T_world_camera``."""
+    """Renders RGB-D frames of ``world`` from camera poses ``T_world_camera``.
+
+    One renderer reuses its scratch buffers from frame to frame: use one per thread.
+    """
 
     def __init__(self, world: World, intrinsics: Intrinsics = D455_640x480, seed: int = 0,
                  noise: NoiseModel | None = None) -> None:
@@ -88,6 +92,9 @@ class Renderer:
                                       for m in materials]) if materials else np.zeros(1, np.uint32)
 
         f_total = len(faces.normal) + len(self._cylinders)
+        if f_total >= np.iinfo(np.int16).max:
+            raise ValueError(f"world '{world.name}' has {f_total} surfaces; the renderer handles "
+                             f"at most {np.iinfo(np.int16).max - 1}")
         # Per-face tables with one extra sentinel row at the end, read where no surface is hit.
         level_size = TILE_TEXELS * TILE_TEXELS
         mat = np.concatenate([faces.material, [c["material"] for c in self._cylinders], [0]])
