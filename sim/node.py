@@ -34,6 +34,7 @@ from sim.world import World
 log = logging.getLogger("sk8o.sim")
 
 MODES = ("realtime", "lockstep")
+MAX_REALTIME_STEP_S = 0.5  # after a long stall the robot does not jump; it just resumes
 CONTACT_RELEASE_M = 0.02  # clearance beyond the footprint that ends a contact
 
 
@@ -80,8 +81,12 @@ class SimCore:
         self.collisions = 0
         self.in_collision = False
 
-    def step(self, motor_cmd: Any, dt_s: float, render: bool = True) -> tuple[RgbdFrame | None, Truth]:
-        """Hold ``motor_cmd`` for ``dt_s``, stop at obstacles, then render the new view."""
+    def step(self, motor_cmd: Any, dt_s: float, render: bool = True,
+             stamp_ns: int | None = None) -> tuple[RgbdFrame | None, Truth]:
+        """Hold ``motor_cmd`` for ``dt_s``, stop at obstacles, then render the new view.
+
+        The new time is the old one plus ``dt_s``, or ``stamp_ns`` when given (a live clock).
+        """
         speed, yaw_rate = _command(motor_cmd)
         before = self.dynamics.state
         state = self.dynamics.step(speed, yaw_rate, dt_s)
@@ -101,7 +106,7 @@ class SimCore:
             self.in_collision = min_clearance_m(self.world, after.x, after.y, self.params.body_height_m) < (
                 self.params.radius_m + CONTACT_RELEASE_M)
         self.steps += 1
-        self.stamp_ns += nanoseconds(dt_s)
+        self.stamp_ns = int(stamp_ns) if stamp_ns is not None else self.stamp_ns + nanoseconds(dt_s)
         frame = self.render() if render else None
         return frame, self.truth()
 
@@ -228,8 +233,17 @@ class SimNode(Node):
         return cmd[0], cmd[1]
 
     def step_once(self) -> Truth:
-        """One period: step the core with the current command and publish what it produced."""
-        frame, truth = self.core.step(self.current_command(), self.period_s)
+        """One period: step the core with the current command and publish what it produced.
+
+        In real time the step covers the clock time since the last one (a late timer must not
+        make frames look older than they are); in lockstep it is exactly one period.
+        """
+        if self.mode == "realtime":
+            now = self.clock.now_ns()
+            dt_s = min(max((now - self.core.stamp_ns) * 1e-9, 1e-3), MAX_REALTIME_STEP_S)
+            frame, truth = self.core.step(self.current_command(), dt_s, stamp_ns=max(now, self.core.stamp_ns + 1))
+        else:
+            frame, truth = self.core.step(self.current_command(), self.period_s)
         self.publish("camera/rgbd", frame_to_msg(frame), stamp_ns=frame.stamp_ns)
         self.publish("sim/truth", truth_to_msg(truth), stamp_ns=truth.stamp_ns)
         return truth

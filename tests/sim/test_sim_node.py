@@ -146,3 +146,18 @@ def test_realtime_mode_steps_on_the_node_clock_and_follows_motor_commands(buses)
         driver.close()
         sim.close()
 
+
+
+def test_realtime_frames_carry_the_clock_time_even_after_a_stall(buses):
+    from bus.clock import SimClock, nanoseconds
+
+    sim_bus, _ = buses
+    clock = SimClock(nanoseconds(5.0))
+    sim = SimNode(load_world("empty"), sim_bus, clock=clock, mode="realtime", intrinsics=SMALL)
+    try:
+        clock.advance_s(0.7)  # the timer thread was late: several periods passed
+        truth = sim.step_once()
+        assert truth.stamp_ns == clock.now_ns()
+        assert truth.state.time_s == pytest.approx(0.5), "one bounded step, not a jump"
+    finally:
+        sim.close()
