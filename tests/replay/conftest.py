@@ -1,0 +1,31 @@
+"""Recorded missions for the replay and decision-debugging tests.
+
+Until `sk8o sim` records whole missions, the recordings come from the executive driven on scripted
+inputs (debug.synthetic), written in the order a live run writes them.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+MISSION = REPO / "missions" / "reach_goal.yaml"
+SHORT_MAPPING = "mapping_duration_s=1.5"
+COVERED_S = (12.0, 13.5)  # the camera is covered: tracking lost, no pose
+PITCH_SPIKE_S = (8.0, 8.4)  # the robot pitches fast: mapping paused, replanning held
+WATCHDOG_S = (20.0, 20.5)  # the arbiter's watchdog zeroes the motors
+
+
+@pytest.fixture(scope="session")
+def mission_recording(tmp_path_factory) -> Path:
+    """A complete reach_goal mission with a covered camera, a pitch spike and a watchdog zero."""
+    from debug.synthetic import Interval, ScriptedScenario, record_scripted_mission
+
+    path = tmp_path_factory.mktemp("recordings") / "reach_goal.mcap"
+    result = record_scripted_mission(path, ScriptedScenario(
+        str(MISSION), [SHORT_MAPPING], max_duration_s=60.0, camera_covered=Interval(*COVERED_S),
+        pitch_spike=Interval(*PITCH_SPIKE_S), watchdog=Interval(*WATCHDOG_S), camera_size=(32, 24)))
+    assert result.final_state == "SUCCEEDED", "the scripted mission must complete for these tests"
+    return path

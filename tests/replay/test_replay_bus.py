@@ -1,0 +1,123 @@
+"""Replay on a real bus: order, completeness at 10x, the clock, filters, waiting for subscribers."""
+
+from __future__ import annotations
+
+import threading
+
+from bus.envelope import Envelope
+from bus.node import Node
+from bus.recording import read_messages
+from bus.replay import ReplayError, ReplayOptions, Replayer
+from bus_schemas import sk8o_msgs_pb2 as m
+from bus_schemas.registry import split_key
+
+
+class Collected:
+    """Every sample on sk8o/<robot>/** in arrival order: (topic, seq, stamp_ns, payload)."""
+
+    def __init__(self, bus) -> None:
+        self.items: list[tuple[str, int, int, bytes]] = []
+        self.cond = threading.Condition()
+        self.sub = bus.session.declare_subscriber(f"sk8o/{bus.robot}/**", self.on_sample)
+
+    def on_sample(self, sample) -> None:
+        _, name = split_key(str(sample.key_expr))
+        env = Envelope.decode(sample.attachment.to_bytes())
+        with self.cond:
+            self.items.append((name, env.seq, env.stamp_ns, sample.payload.to_bytes()))
+            self.cond.notify_all()
+
+    def without_clock(self):
+        with self.cond:
+            return [i for i in self.items if i[0] != "clock"]
+
+    def wait_for(self, count: int, timeout_s: float = 10.0) -> bool:
+        with self.cond:
+            return self.cond.wait_for(lambda: sum(i[0] != "clock" for i in self.items) >= count, timeout_s)
+
+
+def recorded(path, start_s: float, duration_s: float):
+    msgs = list(read_messages(path))
+    t0 = msgs[0].log_time_ns
+    lo, hi = t0 + int(start_s * 1e9), t0 + int((start_s + duration_s) * 1e9)
+    return [r for r in msgs if lo <= r.log_time_ns <= hi]
+
+
+def test_replay_at_10x_delivers_every_message_in_recorded_order(bus_pair, mission_recording):
+    listener, talker = bus_pair
+    collected = Collected(listener)
+    expected = recorded(mission_recording, 11.0, 4.0)
+    node = Node("replay", talker)
+    replayer = Replayer(node, mission_recording, ReplayOptions(rate=10.0, start_offset_s=11.0, duration_s=4.0))
+    stats = replayer.run()
+    assert collected.wait_for(len(expected))
+    got = collected.without_clock()
+    assert stats.published == len(expected)
+    assert [(g[0], g[1], g[2], g[3]) for g in got] == [
+        (r.topic, r.seq, r.publish_time_ns, r.data) for r in expected]
+    replayer.close()
+    node.close()
+
+
+def test_replay_publishes_recorded_clock_before_each_instant(bus_pair, mission_recording):
+    listener, talker = bus_pair
+    collected = Collected(listener)
+    node = Node("replay", talker)
+    replayer = Replayer(node, mission_recording, ReplayOptions(rate=20.0, duration_s=1.0,
+                                                               topics=["executive/tree"]))
+    stats = replayer.run()
+    assert collected.wait_for(stats.published)
+    items = collected.items
+    trees = [i for i, it in enumerate(items) if it[0] == "executive/tree"]
+    assert trees
+    for index in trees:
+        clock = [it for it in items[:index] if it[0] == "clock"][-1]
+        tick = m.ClockTick.FromString(clock[3])
+        assert tick.now.ToNanoseconds() == items[index][2] and tick.rate == 20.0
+    assert {it[0] for it in items} == {"clock", "executive/tree"}
+    replayer.close()
+    node.close()
+
+
+def test_replay_paused_publishes_only_stepped_messages(bus_pair, mission_recording):
+    listener, talker = bus_pair
+    collected = Collected(listener)
+    node = Node("replay", talker)
+    replayer = Replayer(node, mission_recording, ReplayOptions(start_paused=True, topics=["cmd/auto"]))
+    runner = threading.Thread(target=replayer.run, daemon=True)
+    runner.start()
+    for _ in range(3):
+        replayer.step()
+    assert collected.wait_for(3)
+    replayer.stop()
+    runner.join(5.0)
+    assert not runner.is_alive()
+    assert [it[1] for it in collected.without_clock()] == [1, 2, 3]
+    replayer.close()
+    node.close()
+
+
+def test_replay_without_subscriber_says_nobody_listens(bus, mission_recording):
+    node = Node("replay", bus)
+    replayer = Replayer(node, mission_recording, ReplayOptions(wait_for_subscribers_s=0.2, topics=["cmd/auto"]))
+    try:
+        replayer.run()
+    except ReplayError as exc:
+        assert "no subscriber" in str(exc)
+    else:
+        raise AssertionError("replay started with nobody listening")
+    finally:
+        replayer.close()
+        node.close()
+
+
+def test_replay_rejects_a_non_positive_rate(bus, mission_recording):
+    node = Node("replay", bus)
+    try:
+        Replayer(node, mission_recording, ReplayOptions(rate=0.0))
+    except ReplayError as exc:
+        assert "--rate" in str(exc)
+    else:
+        raise AssertionError("rate 0 accepted")
+    finally:
+        node.close()
