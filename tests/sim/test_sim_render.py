@@ -187,3 +187,28 @@ def test_stereo_shadow_leaves_no_depth_just_left_of_a_near_box(tmp_path):
     assert gap == pytest.approx(expected_px, abs=1.5)
     plain = Renderer(world, intr, seed=0, noise=NoiseModel(stereo_baseline_m=0.0)).render(T)
     assert (plain.depth_mm[row, edge - 4:edge] > 0).all()
+
+
+def test_back_projected_depth_lands_on_the_worlds_true_occupancy():
+    """Renderer, camera frames and T_world_map agree: obstacle points fall in occupied cells."""
+    from scipy.ndimage import binary_dilation
+
+    from bus.geometry import invert_transform
+    from bus.gridmap import GridGeometry
+
+    world = load_world("cluttered")
+    intr = D455_640x480.scaled(320, 240)
+    T_world_camera = camera_pose_at(1.5, 1.2, math.radians(35.0))
+    depth = Renderer(world, intr, seed=0).true_depth_m(T_world_camera)
+    v, u = np.nonzero(np.isfinite(depth) & (depth < 8.0))
+    z = depth[v, u]
+    pts_cam = np.stack([(u - intr.cx) / intr.fx * z, (v - intr.cy) / intr.fy * z, z, np.ones_like(z)])
+    pts_map = (invert_transform(world.T_world_map()) @ T_world_camera @ pts_cam)[:3]
+    band = (pts_map[2] > 0.05) & (pts_map[2] < 1.0)
+    geometry = GridGeometry.centred(16.0, 16.0, 0.1)
+    occupied = binary_dilation(world.occupancy(geometry), iterations=1)
+    rows, cols = geometry.cell_of(pts_map[0, band], pts_map[1, band])
+    assert band.sum() > 5000
+    assert occupied[rows, cols].mean() > 0.99
+    floor = np.abs(pts_map[2]) < 0.01
+    assert floor.sum() > 5000, "the floor is at z = 0 in the map frame"
