@@ -1,0 +1,127 @@
+"""RealSense source through librealsense itself: sim frames -> .db3 recording -> rs.pipeline -> camera/rgbd."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pyrealsense2", reason="the [robot] extra (pyrealsense2, libusb-1.0) is not installed")
+
+from bus import Node
+from bus.camera import D455_640x480
+from robot.frames import msg_to_frame
+from robot.realsense import (CameraLostError, NoCameraError, RealSenseNode, RealSenseSettings, RealSenseSource,
+                             UsbLinkError, check_usb_link, depth_to_mm)
+from robot.realsense_recording import write_recording
+from sim.render import Renderer
+from sim.render_view import camera_pose_at
+from sim.world import load_world
+
+SMALL = D455_640x480.scaled(160, 120)
+
+
+@pytest.fixture(scope="module")
+def sim_frames():
+    renderer = Renderer(load_world("lab"), SMALL, seed=5)
+    x, y, yaw = renderer.world.start_pose
+    return [renderer.render(camera_pose_at(x + 0.05 * i, y, yaw + 0.1 * i), stamp_ns=i) for i in range(6)]
+
+
+@pytest.fixture(scope="module")
+def recording(tmp_path_factory, sim_frames):
+    path = tmp_path_factory.mktemp("rs") / "sim.db3"
+    write_recording(path, sim_frames, fps=15)
+    return path
+
+
+def test_recording_plays_back_with_the_recorded_intrinsics_and_depth_scale(recording, sim_frames):
+    settings = RealSenseSettings(width=SMALL.width, height=SMALL.height, recording=recording, realtime=False)
+    with RealSenseSource(settings) as source:
+        frames = list(source.frames())
+        assert source.depth_scale_m == pytest.approx(0.001, rel=1e-6)
+    assert len(frames) >= len(sim_frames) - 1
+    k = frames[0].intrinsics
+    assert (k.width, k.height) == (SMALL.width, SMALL.height)
+    assert (k.fx, k.fy, k.cx, k.cy) == pytest.approx((SMALL.fx, SMALL.fy, SMALL.cx, SMALL.cy), rel=1e-6)
+    for f in frames:
+        original = sim_frames[f.meta["device_frame"]]
+        assert np.array_equal(f.colour, original.colour)
+        valid = (original.depth_mm > 0) & (f.depth_mm > 0)
+        # Aligned to an identical colour camera: the same depth where both are valid, except
+        # where the reprojection rounds a pixel across a depth edge.
+        assert valid.mean() > 0.5
+        same = np.abs(f.depth_mm[valid].astype(int) - original.depth_mm[valid]) <= 1
+        assert same.mean() > 0.95
+
+
+def test_depth_in_other_units_arrives_in_millimetres(tmp_path, sim_frames):
+    path = tmp_path / "coarse.db3"
+    write_recording(path, sim_frames[:3], depth_scale_m=0.002)
+    settings = RealSenseSettings(recording=path, realtime=False)
+    with RealSenseSource(settings) as source:
+        frame = next(source.frames())
+        assert source.depth_scale_m == pytest.approx(0.002, rel=1e-6)
+    original = sim_frames[frame.meta["device_frame"]].depth_mm
+    valid = (original > 0) & (frame.depth_mm > 0)
+    assert (np.abs(frame.depth_mm[valid].astype(int) - original[valid]) <= 1).mean() > 0.95
+
+
+def test_recording_reaches_camera_rgbd_on_the_bus(bus_pair, recording):
+    listener_bus, node_bus = bus_pair
+    listener = Node("listener", listener_bus)
+    got, first = [], threading.Event()
+
+    def on_frame(r):
+        got.append(r)
+        first.set()
+
+    listener.subscribe("camera/rgbd", on_frame)
+    node = RealSenseNode(node_bus, settings=RealSenseSettings(recording=recording, realtime=True))
+    try:
+        assert first.wait(10.0), "no camera/rgbd frame arrived"
+        assert node.finished.wait(10.0)
+    finally:
+        node.close()
+        listener.close()
+    frame = msg_to_frame(got[0].msg)
+    assert got[0].msg.source == "realsense"
+    assert got[0].msg.depth_scale_m == pytest.approx(0.001)
+    assert frame.intrinsics.fx == pytest.approx(SMALL.fx, rel=1e-6)
+    assert frame.depth_mm.shape == (SMALL.height, SMALL.width)
+
+
+def test_no_camera_connected_is_a_clear_error():
+    import pyrealsense2 as rs
+
+    if len(rs.context().query_devices()) > 0:
+        pytest.skip("a RealSense is connected to this machine")
+    with pytest.raises(NoCameraError, match="no RealSense camera is connected"):
+        RealSenseSource(RealSenseSettings()).start()
+
+
+def test_missing_recording_is_a_clear_error(tmp_path):
+    with pytest.raises(NoCameraError, match="does not exist"):
+        RealSenseSource(RealSenseSettings(recording=tmp_path / "nope.db3")).start()
+
+
+def test_usb2_link_is_refused_and_usb3_accepted():
+    with pytest.raises(UsbLinkError, match="USB 3"):
+        check_usb_link("2.1", "123")
+    check_usb_link("3.2")
+
+
+def test_frames_stopping_raises_camera_lost_on_a_live_source(recording):
+    settings = RealSenseSettings(recording=recording, realtime=False, timeout_s=0.2)
+    with RealSenseSource(settings) as source:
+        list(source.frames())
+        # A live camera whose frames stop: the same timeout, without the end-of-file excuse.
+        source.settings = RealSenseSettings(timeout_s=0.2)
+        with pytest.raises(CameraLostError, match="no frames"):
+            source.read()
+
+
+def test_depth_scale_conversion_keeps_invalid_zero():
+    raw = np.array([[0, 500, 1000]], np.uint16)
+    assert depth_to_mm(raw, 0.002).tolist() == [[0, 1000, 2000]]
