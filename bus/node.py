@@ -106,8 +106,11 @@ class Publisher(Generic[M]):
             self._seq += 1
             seq = self._seq if seq is None else seq
         stamp = self._node.clock.now_ns() if stamp_ns is None else int(stamp_ns)
-        self._pub.put(payload, attachment=Envelope(stamp, seq, self._node.name).encode())
+        if self._node.send_to_bus:
+            self._pub.put(payload, attachment=Envelope(stamp, seq, self._node.name).encode())
         self._node._stats[self.topic.name].published += 1
+        for tap in self._node.taps:
+            tap(self.topic.name, payload, stamp, seq)
         return seq
 
     def matching(self) -> bool:
@@ -154,6 +157,10 @@ class Node:
         self._closables: list = []
         self._threads: list[threading.Thread] = []
         self.stop_event = threading.Event()
+        # Callables (topic, payload, stamp_ns, seq) that see every message this node publishes, in
+        # publication order: the lockstep simulation records through one, deterministically.
+        self.taps: list[Callable[[str, bytes, int, int], None]] = []
+        self.send_to_bus = True
         self._token = self.bus.session.liveliness().declare_token(
             self.bus.key(f"{LIVELINESS_PREFIX}/{name}")
         )

@@ -22,10 +22,11 @@ class InputCollector:
     """
 
     def __init__(self) -> None:
-        self._lock = threading.Lock()
+        self._lock = threading.Condition()
         self._latest: dict[str, Received] = {}
         self._commands: list[Received] = []
         self._grid: GridView | None = None
+        self._seen: dict[str, int] = {}
         self.bad_grids = 0
 
     def offer(self, received: Received) -> None:
@@ -34,6 +35,13 @@ class InputCollector:
                 self._commands.append(received)
             else:
                 self._latest[received.topic] = received
+            self._seen[received.topic] = max(self._seen.get(received.topic, 0), received.seq)
+            self._lock.notify_all()
+
+    def wait_for(self, topic: str, seq: int, timeout_s: float = 10.0) -> bool:
+        """Block until message ``seq`` of ``topic`` (or a later one) has been offered."""
+        with self._lock:
+            return self._lock.wait_for(lambda: self._seen.get(topic, 0) >= seq, timeout_s)
 
     def take(self, now_ns: int) -> InputSnapshot:
         with self._lock:

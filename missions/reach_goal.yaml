@@ -8,13 +8,13 @@
 mission:
   name: reach_goal
   description: Initialise the floor, map for 7.5 s standing still, then plan and drive to the goal.
-  world: blocked_route            # sim/worlds/blocked_route.yaml: the short route is blocked out of sight
+  world: lab                      # sim/worlds/lab.yaml: the thesis-like 8 x 6 m lab
 
 parameters:
   goal:
     type: point2
-    default: {x: 1.0, y: 5.5}
-    doc: goal in the map frame (x forward from the start pose, y left), metres; blocked_route's north_west
+    default: {x: 5.4, y: 1.6}
+    doc: goal in the map frame (x forward from the start pose, y left), metres; the lab's window desk
   max_speed_mps:
     type: float
     default: 0.25

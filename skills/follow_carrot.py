@@ -63,9 +63,11 @@ class FollowCarrot(Skill):
             self.say("no pose")
             return Status.RUNNING
         path_id = self.ctx.blackboard.get("path_id")
-        if path_id != self._path_id:  # a new plan: the follower re-projects onto it
+        if path_id != self._path_id:  # a new plan: progress is measured along it from here on
             self._path_id = path_id
-            self.follower._fresh = True
+            self.follower.reset()
+            self._best_remaining_m = math.inf
+            self._progress_ns = self.ctx.now_ns
         cmd = self.follower.update(pose, np.asarray(path), self.ctx.control_period_s)
         if cmd.done:
             self.say("at the end of the path")

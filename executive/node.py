@@ -1,0 +1,104 @@
+"""The executive as a bus node: snapshot inputs, tick at 15 Hz on the node clock, publish the results.
+
+`ExecutivePublisher` is shared with the lockstep simulation driver, which ticks the same `Executive`
+itself and publishes through it, so live and simulated runs put identical messages on the bus.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+from foxglove_schemas_protobuf.Log_pb2 import Log
+
+from bus import Bus, Clock, Node
+from bus_schemas import sk8o_msgs_pb2 as m
+from executive.inputs import BusInputs
+from executive.mission.model import Mission
+from executive.runtime import Executive, TickResult
+
+log = logging.getLogger("sk8o.executive")
+
+_LOG_LEVELS = {"debug": Log.DEBUG, "info": Log.INFO, "warning": Log.WARNING, "error": Log.ERROR}
+STATUS_PERIOD_NS = 1_000_000_000
+
+
+class ExecutivePublisher:
+    """Publishes one tick's results in a fixed order: paths, perception requests, command, tree, status."""
+
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        self._last_status_ns: int | None = None
+        for t in ("plan/path", "perception/control", "cmd/auto", "executive/tree", "executive/status", "log"):
+            node.publisher(t)
+
+    def publish(self, result: TickResult) -> None:
+        now = result.command.timestamp.ToNanoseconds()
+        n = self.node
+        for path in result.outputs.paths:
+            n.publish("plan/path", path, now)
+        for request in result.outputs.perception:
+            n.publish("perception/control", request, now)
+        n.publish("cmd/auto", result.command, now)
+        n.publish("executive/tree", result.snapshot, now)
+        if (result.status_changed or self._last_status_ns is None
+                or now - self._last_status_ns >= STATUS_PERIOD_NS):
+            n.publish("executive/status", result.status, now)
+            self._last_status_ns = now
+        for level, text in result.outputs.logs:
+            line = Log(level=_LOG_LEVELS.get(level, Log.INFO), message=text, name="executive")
+            line.timestamp.FromNanoseconds(now)
+            n.publish("log", line, now)
+
+    def publish_stop(self, executive: Executive, reason: str, now_ns: int) -> None:
+        """Zero command and a final status, when the executive stops for any reason."""
+        zero = m.VelocityCommand(source="executive:stopped")
+        zero.timestamp.FromNanoseconds(now_ns)
+        self.node.publish("cmd/auto", zero, now_ns)
+        status = m.MissionStatus(mission=executive.mission.name, tick=executive.tick_count,
+                                 state=executive.state if executive.finished else m.MissionStatus.ABORTED,
+                                 reason=executive.reason if executive.finished else reason)
+        status.timestamp.FromNanoseconds(now_ns)
+        self.node.publish("executive/status", status, now_ns)
+
+
+class ExecutiveNode(Node):
+    """`sk8o node executive MISSION`: the mission tree ticked at ``rate_hz`` on the node clock."""
+
+    def __init__(self, mission: Mission, bus: Bus | None = None, clock: Clock | None = None,
+                 rate_hz: float = 15.0) -> None:
+        super().__init__("executive", bus, clock)
+        self.period_s = 1.0 / rate_hz
+        self.executive = Executive(mission, control_period_s=self.period_s)
+        self.inputs = BusInputs(self)
+        self.out = ExecutivePublisher(self)
+        self.tick_overruns = 0
+        self.last_tick_ms = 0.0
+
+    def tick_once(self) -> TickResult:
+        snapshot = self.inputs.take(self.clock.now_ns())
+        t0 = time.perf_counter()
+        result = self.executive.tick(snapshot)
+        self.last_tick_ms = (time.perf_counter() - t0) * 1e3
+        if self.last_tick_ms > self.period_s * 1e3:
+            self.tick_overruns += 1
+        result.status.tick_overruns = self.tick_overruns
+        self.out.publish(result)
+        return result
+
+    def start(self) -> None:
+        self.every(self.period_s, self.tick_once, name="tick")
+
+    def close(self) -> None:
+        if not self.bus._closed:
+            try:
+                self.out.publish_stop(self.executive, "executive stopped", self.clock.now_ns())
+            except Exception as exc:  # noqa: BLE001 - closing anyway
+                log.warning("could not publish the final stop: %s", exc)
+        super().close()
+
+    def stats(self) -> dict:
+        s = super().stats()
+        s["executive"] = {"ticks": self.executive.tick_count, "tick_overruns": self.tick_overruns,
+                          "last_tick_ms": round(self.last_tick_ms, 3)}
+        return s

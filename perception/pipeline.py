@@ -1,0 +1,113 @@
+"""The perception process in one object: pose (SLAM or ground truth), floor, mapping.
+
+Frames go in; `slam/pose`, `slam/tracking` and `perception/floor` messages come out, and the grid
+is ready for `map/grid` at any time. SLAM tracks in its own frame (the first camera); once the floor
+is known, poses are turned into the floor-aligned map frame, and only then is anything mapped, so the
+grid never holds points placed with a tilted frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bus.camera import RgbdFrame
+from bus.geometry import R_BODY_OPTICAL, quaternion_from_rotation, ypr_from_rotation
+from bus_schemas import sk8o_msgs_pb2 as m
+from perception.node import PerceptionConfig, PerceptionCore
+from perception.slam import RateEstimator, SlamCore, TrackingState
+
+_STATE = {
+    TrackingState.INITIALISING: m.TrackingStatus.INITIALISING,
+    TrackingState.OK: m.TrackingStatus.OK,
+    TrackingState.LOST: m.TrackingStatus.LOST,
+    TrackingState.RELOCALISED: m.TrackingStatus.RELOCALISED,
+}
+
+POSE_SOURCES = ("slam", "truth")
+
+
+@dataclass
+class FrameOutputs:
+    pose: m.SlamPose | None
+    tracking: m.TrackingStatus
+    tracking_changed: bool
+    floor: m.FloorPlane | None
+
+
+def fill_transform(msg: m.Transform, T: np.ndarray) -> None:
+    msg.translation.x, msg.translation.y, msg.translation.z = (float(v) for v in T[:3, 3])
+    q = quaternion_from_rotation(T[:3, :3])
+    msg.rotation.x, msg.rotation.y, msg.rotation.z, msg.rotation.w = q
+
+
+def pose_message(T_map_camera: np.ndarray, stamp_ns: int, rates, source: str) -> m.SlamPose:
+    from bus.geometry import pose2d_from_camera
+
+    msg = m.SlamPose(frame_id="map", source=source)
+    msg.timestamp.FromNanoseconds(int(stamp_ns))
+    fill_transform(msg.t_map_camera, T_map_camera)
+    x, y, yaw = pose2d_from_camera(T_map_camera)
+    msg.robot.x_m, msg.robot.y_m, msg.robot.yaw_rad = x, y, yaw
+    _, pitch, roll = ypr_from_rotation(T_map_camera[:3, :3] @ R_BODY_OPTICAL.T)
+    msg.yaw_rad, msg.pitch_rad, msg.roll_rad = yaw, pitch, roll
+    msg.yaw_rate_rps, msg.pitch_rate_rps, msg.roll_rate_rps = rates.yaw_rate_rps, rates.pitch_rate_rps, rates.roll_rate_rps
+    return msg
+
+
+class PerceptionPipeline:
+    def __init__(self, pose_source: str = "slam", config: PerceptionConfig | None = None,
+                 slam_backend: str = "orb", slam_config: dict | None = None) -> None:
+        if pose_source not in POSE_SOURCES:
+            raise ValueError(f"pose source must be one of {POSE_SOURCES}, got {pose_source!r}")
+        self.pose_source = pose_source
+        self.core = PerceptionCore(config)
+        self.slam = SlamCore(slam_backend, slam_config) if pose_source == "slam" else None
+        self.truth_rates = RateEstimator()
+        self.aligned = False
+        self._last_state: int | None = None
+
+    def control(self, msg: m.PerceptionControl) -> None:
+        a = msg.action
+        if a == m.PerceptionControl.PAUSE_MAPPING:
+            self.core.pause(msg.reason)
+        elif a == m.PerceptionControl.RESUME_MAPPING:
+            self.core.resume()
+        elif a == m.PerceptionControl.INIT_FLOOR:
+            self.core.request_floor_init()
+        elif a == m.PerceptionControl.RESET_MAP:
+            self.core.reset_map()
+
+    def process(self, frame: RgbdFrame, T_map_camera_truth: np.ndarray | None = None) -> FrameOutputs:
+        stamp = frame.stamp_ns
+        if self.slam is not None:
+            out = self.slam.process(frame)
+            state = _STATE[out.state]
+            tracking = m.TrackingStatus(state=state, inliers=int(out.quality.inliers),
+                                        matches=int(out.quality.matches), reason=out.reason,
+                                        backend=self.slam.backend)
+            T = out.T_map_camera if out.state.has_pose else None
+            rates = out.rates
+        else:
+            if T_map_camera_truth is None:
+                raise ValueError("pose source 'truth' needs the true camera pose")
+            state = m.TrackingStatus.OK
+            tracking = m.TrackingStatus(state=state, backend="truth")
+            T = T_map_camera_truth
+            rates = self.truth_rates.update(stamp * 1e-9, T)
+        tracking.timestamp.FromNanoseconds(stamp)
+        usable = T is not None and (self.aligned or self.slam is None)
+        pose = pose_message(T, stamp, rates, self.pose_source) if usable else None
+        self.core.on_frame(frame, T if usable else None, stamp)
+        floor = None
+        if self.core.floor_changed:
+            self.core.floor_changed = False
+            floor = self.core.floor_message(stamp)
+            if self.core.floor is not None and self.slam is not None and not self.aligned:
+                # SLAM's frame is the first camera's; the robot stood still while the floor was fitted.
+                self.slam.set_floor_alignment(self.core.floor.T_map_camera)
+                self.aligned = True
+        changed = state != self._last_state
+        self._last_state = state
+        return FrameOutputs(pose, tracking, changed, floor)

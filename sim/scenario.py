@@ -1,0 +1,272 @@
+"""Lockstep simulation of a whole mission: sim -> perception -> executive -> arbiter -> sim.
+
+Each 1/15 s step runs in a fixed order on the simulated clock: the simulator steps and renders, the
+perception pipeline tracks and maps, the executive ticks, the arbiter turns `cmd/auto` into
+`cmd/motors`, which the simulator applies on the next step. Every message is published on the bus
+(so `sk8o topics`, `echo` and `view` see a live run) and recorded through a tap in publication
+order, so a run is repeatable with a seed and its recording replays tick for tick.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from bus import Bus, BusConfig, Node, SimClock
+from bus.camera import D455_640x480, RgbdFrame, frame_to_msg
+from bus.node import Received
+from bus.recording import McapRecordingWriter
+from bus_schemas import sk8o_msgs_pb2 as m
+from executive.inputs import InputCollector
+from executive.mission import load_mission
+from executive.node import ExecutivePublisher
+from executive.runtime import Executive
+from perception.node import PerceptionConfig
+from perception.pipeline import PerceptionPipeline, fill_transform
+from robot.arbiter import Arbiter
+from sim.node import SimCore, truth_to_msg
+from sim.world import load_world
+
+PERIOD_S = 1.0 / 15.0
+S = m.MissionStatus
+
+
+@dataclass(frozen=True)
+class CameraCover:
+    """The lens covered (black colour, no depth) from ``start_s`` for ``duration_s`` of sim time."""
+
+    start_s: float
+    duration_s: float
+
+    def active(self, t_s: float) -> bool:
+        return self.start_s <= t_s < self.start_s + self.duration_s
+
+
+@dataclass
+class ScenarioConfig:
+    mission: str
+    overrides: tuple[str, ...] = ()
+    world: str | None = None
+    seed: int = 0
+    width: int = 640
+    height: int = 480
+    pose_source: str = "slam"
+    record: str | None = None
+    record_camera_every: int = 0  # record every n-th camera frame (0: none; frames are 1.5 MB each)
+    max_sim_s: float = 300.0
+    realtime: bool = False
+    covers: tuple[CameraCover, ...] = ()
+    integrate_every: int = 1
+    grid_period_s: float = 1.5
+    bus: BusConfig | None = None
+    publish: bool = True  # also put every message on the Zenoh bus
+
+
+@dataclass
+class Summary:
+    mission: str
+    world: str
+    result: str
+    reason: str
+    success: bool
+    sim_time_s: float
+    wall_time_s: float
+    speed_x_realtime: float
+    path_length_m: float
+    distance_to_goal_m: float
+    time_tracking_lost_s: float
+    time_rate_paused_s: float
+    replans: int
+    min_clearance_m: float
+    collisions: int
+    pose_source: str
+    resolution: str
+    recording: str | None = None
+    picture: str | None = None
+    safety_violations: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        for k, v in d.items():
+            if isinstance(v, float):
+                d[k] = round(v, 3) if math.isfinite(v) else None
+        return d
+
+
+@dataclass
+class History:
+    """What the runner saw, step by step, for the summary and the picture."""
+
+    truth_xy: list[tuple[float, float]] = field(default_factory=list)
+    estimate_xy: list[tuple[float, float]] = field(default_factory=list)
+    paths: list[np.ndarray] = field(default_factory=list)
+
+
+class ScenarioRunner:
+    def __init__(self, config: ScenarioConfig, status: Callable[[str], None] | None = None) -> None:
+        self.cfg = config
+        self.status_cb = status
+        self.mission = load_mission(config.mission, overrides=config.overrides)
+        world_name = config.world or self.mission.world or "lab"
+        self.world = load_world(world_name)
+        intr = D455_640x480 if (config.width, config.height) == (640, 480) else \
+            D455_640x480.scaled(config.width, config.height)
+        self.clock = SimClock(0)
+        self.sim = SimCore(self.world, intrinsics=intr, seed=config.seed, start_ns=0)
+        self.pipeline = PerceptionPipeline(config.pose_source, PerceptionConfig(
+            integrate_every=config.integrate_every, publish_period_s=config.grid_period_s))
+        self.executive = Executive(self.mission, control_period_s=PERIOD_S)
+        self.collector = InputCollector()
+        self.arbiter = Arbiter()
+        self.history = History()
+        self.bus = Bus(config.bus or BusConfig())
+        self.nodes = {name: Node(name, self.bus, self.clock)
+                      for name in ("sim", "perception", "executive", "arbiter")}
+        self.writer = None
+        if config.record:
+            self.writer = McapRecordingWriter(config.record, metadata={
+                "mission": str(Path(config.mission)), "overrides": " ".join(config.overrides),
+                "world": self.world.name, "seed": str(config.seed), "pose_source": config.pose_source,
+                "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot})
+        for node in self.nodes.values():
+            node.send_to_bus = config.publish
+            if self.writer is not None:
+                node.taps.append(self._record)
+        self.exec_out = ExecutivePublisher(self.nodes["executive"])
+        self._camera_pub = self.nodes["sim"].publisher("camera/rgbd")
+
+    # --- plumbing ---------------------------------------------------------------------------------
+    def _record(self, topic: str, payload: bytes, stamp_ns: int, seq: int) -> None:
+        self.writer.write(topic, payload, self.clock.now_ns(), stamp_ns, seq)
+
+    def _publish(self, node: str, topic: str, msg, stamp_ns: int, to_executive: bool = False) -> None:
+        seq = self.nodes[node].publish(topic, msg, stamp_ns)
+        if to_executive:
+            self.collector.offer(Received(topic, msg, stamp_ns, seq, node))
+
+    # --- the loop ---------------------------------------------------------------------------------
+    def run(self) -> Summary:
+        cfg = self.cfg
+        wall0 = time.perf_counter()
+        motor = m.MotorCommand()
+        next_grid_ns = int(cfg.grid_period_s * 1e9)
+        last_tracking_pub_ns = -10**18
+        lost_s = paused_s = 0.0
+        min_clearance = math.inf
+        violations: list[str] = []
+        tracking_ok = True
+        max_steps = int(cfg.max_sim_s / PERIOD_S)
+        frame_no = 0
+        for _ in range(max_steps):
+            step_wall = time.perf_counter()
+            frame, truth = self.sim.step(motor, PERIOD_S)
+            now = truth.stamp_ns
+            self.clock.set_ns(now)
+            t_s = now / 1e9
+            frame_no += 1
+            if any(c.active(t_s) for c in cfg.covers):
+                frame = RgbdFrame(np.zeros_like(frame.colour), np.zeros_like(frame.depth_mm),
+                                  frame.intrinsics, frame.stamp_ns, frame.frame_index)
+            if cfg.record_camera_every and frame_no % cfg.record_camera_every == 0:
+                self._camera_pub.publish(frame_to_msg(frame, source="sim"), now)
+            self._publish("sim", "sim/truth", truth_to_msg(truth), now)
+            self.history.truth_xy.append(truth.robot_map[:2])
+            min_clearance = min(min_clearance, truth.min_clearance_m)
+
+            out = self.pipeline.process(frame, truth.T_map_camera)
+            if out.floor is not None:
+                self._publish("perception", "perception/floor", out.floor, now, True)
+            if out.pose is not None:
+                self._publish("perception", "slam/pose", out.pose, now, True)
+                self.history.estimate_xy.append((out.pose.robot.x_m, out.pose.robot.y_m))
+            if out.tracking_changed or now - last_tracking_pub_ns >= 1e9:
+                self._publish("perception", "slam/tracking", out.tracking, now, True)
+                last_tracking_pub_ns = now
+            tracking_ok = out.tracking.state in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED)
+            if now >= next_grid_ns:
+                next_grid_ns += int(cfg.grid_period_s * 1e9)
+                self._publish("perception", "map/grid", self.pipeline.core.grid_message(now), now, True)
+                self._publish("perception", "perception/status", self.pipeline.core.status_message(now), now,
+                              True)
+
+            result = self.executive.tick(self.collector.take(now))
+            self.exec_out.publish(result)
+            for request in result.outputs.perception:
+                self.pipeline.control(request)
+            for path in result.outputs.paths:
+                if path.ok:
+                    self.history.paths.append(np.array([(p.x, p.y) for p in path.points]))
+
+            self.arbiter.on_auto(result.command, now)
+            o = self.arbiter.output(now)
+            motor = m.MotorCommand(speed_mps=o.speed_mps, yaw_rate_rps=o.yaw_rate_rps, mode=int(o.mode),
+                                   reason=o.reason, limited=o.limited)
+            motor.timestamp.FromNanoseconds(now)
+            self._publish("arbiter", "cmd/motors", motor, now)
+
+            if not tracking_ok:
+                lost_s += PERIOD_S
+                if motor.speed_mps != 0.0 or motor.yaw_rate_rps != 0.0:
+                    violations.append(f"t={t_s:.2f} s: non-zero cmd/motors while tracking "
+                                      f"{m.TrackingStatus.State.Name(out.tracking.state).lower()}")
+            if not self.pipeline.core.mapping_enabled:
+                paused_s += PERIOD_S
+            if self.status_cb is not None:
+                self.status_cb(self._status_line(t_s, result.status, out.tracking))
+            if cfg.realtime:
+                time.sleep(max(0.0, PERIOD_S - (time.perf_counter() - step_wall)))
+            if self.executive.finished:
+                break
+        if not self.executive.finished:
+            self.executive.state = S.FAILED
+            self.executive.reason = f"sim time limit of {cfg.max_sim_s:.0f} s reached"
+            final = self.executive._status(self.collector.take(self.clock.now_ns()))
+            self._publish("executive", "executive/status", final, self.clock.now_ns())
+        wall = time.perf_counter() - wall0
+        return self._summary(wall, lost_s, paused_s, min_clearance, violations)
+
+    def _status_line(self, t_s: float, status: m.MissionStatus, tracking: m.TrackingStatus) -> str:
+        state = S.State.Name(status.state).lower()
+        track = m.TrackingStatus.State.Name(tracking.state).lower()
+        skill = status.active_skill or "-"
+        dist = f"{status.distance_to_goal_m:5.2f} m" if status.HasField("goal") else "   -   "
+        return f"t={t_s:6.1f} s  {state:<9} {skill[:40]:<40} goal {dist}  tracking {track}"
+
+    def _summary(self, wall_s: float, lost_s: float, paused_s: float, min_clearance: float,
+                 violations: list[str]) -> Summary:
+        ex = self.executive
+        xy = np.array(self.history.truth_xy) if self.history.truth_xy else np.zeros((1, 2))
+        length = float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum()) if len(xy) > 1 else 0.0
+        goal = ex.ctx.goal()
+        dist = math.hypot(goal[0] - xy[-1, 0], goal[1] - xy[-1, 1]) if goal else math.nan
+        sim_s = self.clock.now_ns() / 1e9
+        s = Summary(mission=self.mission.name, world=self.world.name, result=S.State.Name(ex.state).lower(),
+                    reason=ex.reason, success=ex.state == S.SUCCEEDED, sim_time_s=sim_s, wall_time_s=wall_s,
+                    speed_x_realtime=sim_s / wall_s if wall_s > 0 else math.inf, path_length_m=length,
+                    distance_to_goal_m=dist, time_tracking_lost_s=lost_s, time_rate_paused_s=paused_s,
+                    replans=ex.ctx.counters["replans"], min_clearance_m=min_clearance,
+                    collisions=self.sim.collisions, pose_source=self.cfg.pose_source,
+                    resolution=f"{self.cfg.width}x{self.cfg.height}", recording=self.cfg.record,
+                    safety_violations=violations)
+        return s
+
+    def close(self) -> None:
+        if self.writer is not None:
+            self.writer.finish()
+        for node in self.nodes.values():
+            node.close()
+        self.bus.close()
+
+
+def run_scenario(config: ScenarioConfig, status: Callable[[str], None] | None = None) -> tuple[Summary, ScenarioRunner]:
+    runner = ScenarioRunner(config, status)
+    try:
+        summary = runner.run()
+    finally:
+        runner.close()
+    return summary, runner

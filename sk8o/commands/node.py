@@ -1,0 +1,97 @@
+"""`sk8o node NAME`: run one sk8o node in this process (the same code the simulation runs in-process)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from sk8o.busargs import add_bus_arguments, bus_config_from_args
+
+NODES = {
+    "executive": "tick a mission tree at 15 Hz (inputs: pose, tracking, grid; output: cmd/auto)",
+    "perception": "floor plane + occupancy grid from camera/rgbd and a pose topic",
+    "slam": "SLAM on camera/rgbd: slam/pose and slam/tracking",
+    "arbiter": "manual vs auto, limits, watchdog, e-stop -> cmd/motors",
+    "sim": "the simulator: cmd/motors in, camera/rgbd + sim/truth out",
+}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("node", help="run one node (executive, perception, slam, arbiter, sim, ...)",
+                       description="Run one sk8o node until Ctrl-C. Across machines give the same "
+                       "--connect ENDPOINT (a router, see 'sk8o router') to every node.")
+    kinds = p.add_subparsers(dest="node", metavar="NODE")
+    for name, what in NODES.items():
+        k = kinds.add_parser(name, help=what, description=what)
+        add_bus_arguments(k)
+        k.set_defaults(func=globals()[f"_run_{name}"])
+        if name == "executive":
+            k.add_argument("mission", help="mission YAML file")
+            k.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                           help="override a mission parameter, e.g. --set goal.x=4.0")
+            k.add_argument("--rate", type=float, default=15.0, help="tick rate in Hz (default 15)")
+        elif name == "perception":
+            k.add_argument("--pose-topic", choices=["slam/pose", "sim/truth"], default="slam/pose",
+                           help="where map-frame poses come from (default slam/pose)")
+            k.add_argument("--integrate-every", type=int, default=1, metavar="N",
+                           help="integrate every N-th frame (default 1)")
+            k.add_argument("--grid-period", type=float, default=1.5, metavar="S",
+                           help="publish map/grid every S seconds (default 1.5)")
+        elif name == "slam":
+            k.add_argument("--backend", default="orb", help="tracker backend: orb (default) or orbslam3")
+        elif name == "sim":
+            k.add_argument("--world", default="lab", help="world name or YAML file (default lab)")
+            k.add_argument("--lockstep", action="store_true",
+                           help="step as fast as the consumers allow instead of in real time")
+            k.add_argument("--seed", type=int, default=0)
+            k.add_argument("--width", type=int, default=640)
+            k.add_argument("--height", type=int, default=480)
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def _run_executive(args: argparse.Namespace) -> int:
+    from bus import Bus
+    from executive.mission import MissionErrors, load_mission
+    from executive.node import ExecutiveNode
+
+    try:
+        mission = load_mission(args.mission, overrides=args.set)
+    except MissionErrors as exc:
+        for e in exc.errors:
+            print(e, file=sys.stderr)
+        return 1
+    node = ExecutiveNode(mission, Bus(bus_config_from_args(args)), rate_hz=args.rate)
+    node._owns_bus = True
+    node.start()
+    node.spin()
+    return 0
+
+
+def _run_perception(args: argparse.Namespace) -> int:
+    from perception.node import PerceptionConfig, run_perception_node
+
+    run_perception_node(bus_config_from_args(args), PerceptionConfig(
+        pose_topic=args.pose_topic, integrate_every=args.integrate_every, publish_period_s=args.grid_period))
+    return 0
+
+
+def _run_slam(args: argparse.Namespace) -> int:
+    from perception.slam_node import run_slam_node
+
+    return run_slam_node(bus_config_from_args(args), backend=args.backend)
+
+
+def _run_arbiter(args: argparse.Namespace) -> int:
+    from bus import Bus
+    from robot.arbiter import run
+
+    run(Bus(bus_config_from_args(args)))
+    return 0
+
+
+def _run_sim(args: argparse.Namespace) -> int:
+    from bus import Bus
+    from sim.node import serve
+
+    return serve(args.world, Bus(bus_config_from_args(args)), mode="lockstep" if args.lockstep else "realtime", seed=args.seed,
+                 width=args.width, height=args.height)

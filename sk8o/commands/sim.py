@@ -1,0 +1,141 @@
+"""`sk8o sim MISSION`: the whole stack in simulation, in one process, with a summary at the end."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from sk8o.busargs import add_bus_arguments, bus_config_from_args
+
+
+def _cover(text: str):
+    from sim.scenario import CameraCover
+
+    try:
+        start, duration = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not START:DURATION in seconds, e.g. 20:2") from None
+    return CameraCover(start, duration)
+
+
+def _resolution(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not WIDTHxHEIGHT, e.g. 320x240") from None
+    if w < 64 or h < 48 or w * 3 != h * 4:
+        raise argparse.ArgumentTypeError(f"resolution {w}x{h} must be 4:3 and at least 64x48")
+    return w, h
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "sim", help="run a mission in simulation with the full stack",
+        description="Run MISSION with the simulated D455 -> SLAM -> floor + mapping -> executive -> "
+        "arbiter -> SK8O dynamics, all in this process on the embedded Zenoh bus (peer mode, no "
+        "router). Prints a live status line and a summary; writes an MCAP recording and a PNG of "
+        "the run. Exit status 0 only when the mission succeeded.")
+    p.add_argument("mission", type=Path, help="mission YAML file, e.g. missions/reach_goal.yaml")
+    p.add_argument("--world", default=None, help="world name or file (default: the mission's, else lab)")
+    p.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
+    mode = p.add_mutually_exclusive_group()
+    mode.add_argument("--lockstep", action="store_true", default=True,
+                      help="as fast as possible, every step in order (default)")
+    mode.add_argument("--realtime", action="store_true", help="pace the simulation to the wall clock")
+    p.add_argument("--record", type=Path, default=None, metavar="FILE",
+                   help="recording to write (default runs/<time>-<mission>.mcap)")
+    p.add_argument("--no-record", action="store_true", help="do not record")
+    p.add_argument("--record-camera-every", type=int, default=15, metavar="N",
+                   help="record every N-th camera frame (default 15: 1 Hz; 0: none; 1: all, 1.5 MB each)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a mission parameter, e.g. --set goal.x=4.0 (repeatable)")
+    p.add_argument("--pose-source", choices=["slam", "truth"], default="slam",
+                   help="slam (default) or the simulator's ground truth, to tell perception faults "
+                   "from decision faults")
+    p.add_argument("--resolution", type=_resolution, default=(640, 480), metavar="WxH",
+                   help="camera resolution (default 640x480, the thesis'); 320x240 runs faster")
+    p.add_argument("--cover-camera", type=_cover, action="append", default=[], metavar="START:DURATION",
+                   help="cover the lens from START for DURATION seconds of sim time (repeatable)")
+    p.add_argument("--max-time", type=float, default=300.0, metavar="S", help="sim time limit (default 300 s)")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--quiet", action="store_true", help="no live status line")
+    add_bus_arguments(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from executive.mission import MissionErrors
+    from sim.scenario import ScenarioConfig, run_scenario
+    from sim.world import WorldError
+    from sk8o.status import StatusLine
+
+    if not args.mission.exists():
+        print(f"sk8o sim: {args.mission}: no such mission file", file=sys.stderr)
+        return 2
+    record = None
+    if not args.no_record:
+        record = args.record or Path("runs") / f"{time.strftime('%Y%m%d-%H%M%S')}-{args.mission.stem}.mcap"
+    cfg = ScenarioConfig(mission=str(args.mission), overrides=tuple(args.set), world=args.world,
+                         seed=args.seed, width=args.resolution[0], height=args.resolution[1],
+                         pose_source=args.pose_source, record=str(record) if record else None,
+                         record_camera_every=args.record_camera_every if record else 0,
+                         max_sim_s=args.max_time, realtime=args.realtime, covers=tuple(args.cover_camera),
+                         bus=bus_config_from_args(args))
+    line = StatusLine()
+    try:
+        summary, _ = run_scenario(cfg, status=None if args.quiet or args.json else line.update)
+    except MissionErrors as exc:
+        for e in exc.errors:
+            print(e, file=sys.stderr)
+        return 2
+    except WorldError as exc:
+        print(f"sk8o sim: {exc}", file=sys.stderr)
+        return 2
+    line.done()
+    if record is not None:
+        summary.picture = _picture(record)
+    if args.json:
+        print(json.dumps(summary.to_dict()))
+    else:
+        print(format_summary(summary))
+    return 0 if summary.success else 1
+
+
+def _picture(record: Path) -> str | None:
+    """PNG of the run next to the recording (grid, paths, trajectories, goal)."""
+    try:
+        from debug.plot import plot_recording
+    except ImportError:
+        return None
+    out = record.with_suffix(".png")
+    try:
+        plot_recording(record, out)
+    except Exception as exc:  # noqa: BLE001 - a failed picture must not hide the result
+        print(f"sk8o sim: could not draw {out}: {exc}", file=sys.stderr)
+        return None
+    return str(out)
+
+
+def format_summary(s) -> str:
+    verdict = "SUCCEEDED" if s.success else s.result.upper()
+    rows = [
+        ("mission", f"{s.mission} in world {s.world} ({s.resolution}, pose from {s.pose_source})"),
+        ("result", f"{verdict}: {s.reason}"),
+        ("time", f"{s.sim_time_s:.1f} s simulated in {s.wall_time_s:.1f} s wall ({s.speed_x_realtime:.1f}x real time)"),
+        ("path driven", f"{s.path_length_m:.2f} m, ends {s.distance_to_goal_m:.2f} m from the goal"),
+        ("replans", str(s.replans)),
+        ("time lost", f"{s.time_tracking_lost_s:.1f} s tracking lost, {s.time_rate_paused_s:.1f} s mapping paused"),
+        ("clearance", f"{s.min_clearance_m:.2f} m minimum to any obstacle"),
+        ("collisions", str(s.collisions)),
+        ("safety", "ok" if not s.safety_violations else f"{len(s.safety_violations)} violations, first: "
+                                                         f"{s.safety_violations[0]}"),
+    ]
+    if s.recording:
+        rows.append(("recording", s.recording))
+    if s.picture:
+        rows.append(("picture", s.picture))
+    width = max(len(k) for k, _ in rows)
+    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
