@@ -212,3 +212,20 @@ def test_back_projected_depth_lands_on_the_worlds_true_occupancy():
     assert occupied[rows, cols].mean() > 0.99
     floor = np.abs(pts_map[2]) < 0.01
     assert floor.sum() > 5000, "the floor is at z = 0 in the map frame"
+
+
+def test_any_camera_pose_gives_a_frame_with_depth_in_the_sensor_range():
+    """Inside boxes, behind walls, upside down, spinning: never an error, never out-of-range depth."""
+    from bus.geometry import R_BODY_OPTICAL, rotation_from_ypr
+
+    rng = np.random.default_rng(0)
+    world = load_world("lab")
+    renderer = Renderer(world, D455_640x480.scaled(40, 30), seed=0)
+    sx, sy = world.size_xy_m
+    for k in range(40):
+        position = (rng.uniform(-1, sx + 1), rng.uniform(-1, sy + 1), rng.uniform(-0.5, 3.5))
+        R = rotation_from_ypr(*rng.uniform(-math.pi, math.pi, 3)) @ R_BODY_OPTICAL
+        frame = renderer.render(make_transform(R, position), angular_rate_rps=float(rng.uniform(0, 3)),
+                                stamp_ns=k, angular_velocity_camera_rps=rng.normal(size=3))
+        valid = frame.depth_mm[frame.depth_mm > 0]
+        assert valid.size == 0 or (valid.min() >= 400 and valid.max() <= 10000)
