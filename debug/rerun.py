@@ -123,14 +123,13 @@ def compare_snapshots(recorded: m.TreeSnapshot, rerun: m.TreeSnapshot) -> list[D
 
 
 def _mission_source(meta: dict[str, str], mission: str | None, overrides: Sequence[str]) -> tuple[str, list[str]]:
-    if mission is not None:
-        return mission, list(overrides)
-    recorded = meta.get("mission")
+    """The mission file and --set values: the recorded run's, then the user's (which win)."""
+    recorded = mission or meta.get("mission")
     if not recorded:
         raise RerunError("the recording does not name its mission file (metadata 'sk8o'/'mission'); "
                          "give one with --mission")
     try:
-        recorded_sets = json.loads(meta.get("overrides", "[]"))
+        recorded_sets = list(json.loads(meta.get("overrides", "[]")))
     except ValueError:
         recorded_sets = []
     return recorded, [*recorded_sets, *overrides]

@@ -12,7 +12,7 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -56,6 +56,7 @@ class ScriptedScenario:
     start_ns: int = NS
     slam_drift_mps: float = 0.01  # slam/pose drifts sideways from the truth by this much per metre
     obstacle: tuple[float, float, float, float] | None = (0.3, 2.0, 1.6, 3.0)  # x0, y0, x1, y1
+    on_tick: Callable[[int, McapRecordingWriter], None] | None = None  # after each tick's messages
 
 
 @dataclass
@@ -202,6 +203,8 @@ def record_scripted_mission(path: str | Path, scenario: ScriptedScenario) -> Scr
                                     reason="no auto command for 0.3 s" if watchdog else "autonomy")
             motors.timestamp.FromNanoseconds(stamp)
             out.write("cmd/motors", motors, stamp + 1_000_000)
+            if scenario.on_tick is not None:
+                scenario.on_tick(tick, writer)
             if executive.finished:
                 break
         messages, per_topic = writer.messages, dict(writer.per_topic)

@@ -1,0 +1,43 @@
+"""`sk8o inspect FILE.mcap [--at T] [--json]`: a recording's topics, result and decision timeline."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "inspect", help="summarise a recording and its decision timeline",
+        description="Topics with counts and rates, duration, mission and result, then every decision "
+        "with its time (seconds since the recording's first message): node status changes with "
+        "their feedback, mission and tracking state changes, replans with their trigger, mapping "
+        "pauses, watchdog and e-stop events. --at T prints the whole tree at that instant with the "
+        "blackboard and the inputs the tick saw. Works on recordings mended by 'sk8o record --recover'.")
+    p.add_argument("file", type=Path, help="MCAP recording")
+    p.add_argument("--at", type=float, default=None, metavar="T", help="show the tree at T seconds")
+    p.add_argument("--kinds", nargs="+", default=None, metavar="KIND",
+                   help="timeline events of these kinds only: node mission tracking replan mapping watchdog estop")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from bus.recording import RecordingError
+    from debug.inspect import format_inspection, format_tree, inspect_recording, tree_at
+
+    try:
+        if args.at is not None:
+            tree = tree_at(args.file, args.at)
+            print(json.dumps(tree.to_json(), indent=1) if args.json else format_tree(tree))
+            return 0
+        ins = inspect_recording(args.file)
+    except RecordingError as exc:
+        print(f"sk8o inspect: {exc}", file=sys.stderr)
+        return 2
+    if args.kinds:
+        ins.events = [e for e in ins.events if e.kind in args.kinds]
+    print(json.dumps(ins.to_json(), indent=1) if args.json else format_inspection(ins))
+    return 0
