@@ -48,7 +48,8 @@ class OrbTrackerConfig:
     loop_closure: bool = True
     loop_min_keyframe_gap: int = 15
     loop_candidates: int = 3
-    loop_min_votes: int = 25
+    loop_min_votes: int = 12
+    loop_vote_ratio: float = 1.5  # a candidate must stand out this much over the median old keyframe
     loop_min_inliers: int = 60
     loop_max_correction_m: float = 1.0
     loop_weight: float = 1.0
@@ -254,11 +255,12 @@ class OrbTracker:
         if oldest_allowed < 0:
             return False
         votes = self.db.similarity_votes(features.descriptors[:: max(1, features.count // 500)])
-        votes[oldest_allowed + 1:] = -1
+        old_votes = votes[: oldest_allowed + 1]
+        bar = max(cfg.loop_min_votes, cfg.loop_vote_ratio * float(np.median(old_votes)))
         recent = set(self._local_window())
-        for k in np.argsort(-votes, kind="stable")[: cfg.loop_candidates]:
+        for k in np.argsort(-old_votes, kind="stable")[: cfg.loop_candidates]:
             k = int(k)
-            if votes[k] < cfg.loop_min_votes or k in recent:
+            if old_votes[k] < bar or k in recent:
                 continue
             found, _ = self._solve_against(self.db.keyframes[k], features)
             if found is None or found.inlier_count < cfg.loop_min_inliers:
