@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from bus.camera import D455_640x480, Intrinsics, RgbdFrame
+from bus.camera import D455_640x480, Intrinsics, RgbdFrame, frame_to_msg
 from bus.clock import Clock, SimClock, WallClock, nanoseconds
 from bus.geometry import invert_transform, pose2d_from_camera, quaternion_from_rotation
 from bus.node import Bus, Node, Received
@@ -165,26 +165,6 @@ def truth_to_msg(truth: Truth):
     return msg
 
 
-def frame_to_msg(frame: RgbdFrame, frame_id: str = "camera"):
-    """sk8o.RgbdFrame of a simulated frame (depth in millimetres)."""
-    from bus_schemas import sk8o_msgs_pb2 as m
-
-    intr = frame.intrinsics
-    msg = m.RgbdFrame()
-    msg.timestamp.FromNanoseconds(int(frame.stamp_ns))
-    msg.frame_id = frame_id
-    msg.intrinsics.width, msg.intrinsics.height = intr.width, intr.height
-    msg.intrinsics.fx, msg.intrinsics.fy = intr.fx, intr.fy
-    msg.intrinsics.cx, msg.intrinsics.cy = intr.cx, intr.cy
-    msg.intrinsics.distortion.extend(intr.distortion)
-    msg.colour_rgb8 = np.ascontiguousarray(frame.colour).tobytes()
-    msg.depth_u16 = np.ascontiguousarray(frame.depth_mm, dtype="<u2").tobytes()
-    msg.depth_scale_m = 0.001
-    msg.frame_index = int(frame.frame_index)
-    msg.source = "sim"
-    return msg
-
-
 # --- the node ---------------------------------------------------------------------------------
 
 
@@ -244,7 +224,7 @@ class SimNode(Node):
             frame, truth = self.core.step(self.current_command(), dt_s, stamp_ns=max(now, self.core.stamp_ns + 1))
         else:
             frame, truth = self.core.step(self.current_command(), self.period_s)
-        self.publish("camera/rgbd", frame_to_msg(frame), stamp_ns=frame.stamp_ns)
+        self.publish("camera/rgbd", frame_to_msg(frame, source="sim"), stamp_ns=frame.stamp_ns)
         self.publish("sim/truth", truth_to_msg(truth), stamp_ns=truth.stamp_ns)
         return truth
 

@@ -10,7 +10,8 @@ from bus import Bus, BusConfig, Node, free_tcp_endpoint
 from bus.camera import D455_640x480
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
-from sim.node import SimCore, SimNode, frame_to_msg, truth_to_msg
+from bus.camera import frame_to_msg
+from sim.node import SimCore, SimNode, truth_to_msg
 from sim.world import load_world
 
 SMALL = D455_640x480.scaled(80, 60)
