@@ -1,0 +1,250 @@
+"""The PNG of a run: last grid, planned paths over time, trajectories, goal, where things went wrong.
+
+Drawn with OpenCV on a numpy image (map x to the right, map y up), with a legend and a 1 m scale bar.
+SLAM's trajectory and the simulator's truth (robot_map) are drawn side by side, so perception faults
+and decision faults can be told apart at a glance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from bus.gridmap import FREE, OCCUPIED, GridGeometry, classify, msg_to_grid
+from bus_schemas import sk8o_msgs_pb2 as m
+from debug.scan import ScannedRecording, scan
+
+PLOT_TOPICS = ("map/grid", "plan/path", "slam/pose", "sim/truth", "slam/tracking", "perception/control",
+               "executive/status")
+
+# BGR colours.
+FREE_BGR = (250, 250, 250)
+UNKNOWN_BGR = (200, 200, 200)
+OCCUPIED_BGR = (40, 40, 40)
+SLAM_BGR = (200, 90, 20)
+TRUTH_BGR = (40, 160, 40)
+PATH_OLD_BGR = np.array([230, 200, 255], dtype=float)
+PATH_NEW_BGR = np.array([170, 0, 170], dtype=float)
+GOAL_BGR = (0, 0, 220)
+PAUSE_BGR = (0, 140, 255)
+LOST_BGR = (0, 0, 255)
+TEXT_BGR = (20, 20, 20)
+
+
+class NothingToPlotError(ValueError):
+    """A recording without a grid or any pose: there is no map to draw on."""
+
+
+@dataclass
+class PlotSummary:
+    path: Path
+    width_px: int
+    height_px: int
+    px_per_m: float
+    paths: int
+    slam_poses: int
+    truth_poses: int
+    rate_pauses: int
+    tracking_losses: int
+
+
+@dataclass
+class _View:
+    """Map metres -> image pixels for the plotted region."""
+
+    x0_m: float
+    y1_m: float
+    px_per_m: float
+
+    def px(self, x_m, y_m) -> np.ndarray:
+        cols = (np.asarray(x_m) - self.x0_m) * self.px_per_m
+        rows = (self.y1_m - np.asarray(y_m)) * self.px_per_m
+        return np.stack([cols, rows], axis=-1).round().astype(np.int32)
+
+
+def _region(log_odds: np.ndarray | None, geometry: GridGeometry | None, points: np.ndarray,
+            margin_m: float = 0.5) -> tuple[float, float, float, float]:
+    """Extent (x0, y0, x1, y1) covering the known cells and every plotted point."""
+    xs, ys = [points[:, 0]] if len(points) else [], [points[:, 1]] if len(points) else []
+    if log_odds is not None and geometry is not None:
+        known = classify(log_odds) != 1
+        if known.any():
+            rows, cols = np.nonzero(known)
+            cx, cy = geometry.centre_of(rows, cols)
+            xs.append(np.array([cx.min(), cx.max()]))
+            ys.append(np.array([cy.min(), cy.max()]))
+    if not xs:
+        raise NothingToPlotError("the recording has no grid and no poses to plot")
+    allx, ally = np.concatenate(xs), np.concatenate(ys)
+    return (float(allx.min()) - margin_m, float(ally.min()) - margin_m,
+            float(allx.max()) + margin_m, float(ally.max()) + margin_m)
+
+
+def _grid_image(log_odds: np.ndarray, geometry: GridGeometry, view: _View, size: tuple[int, int]) -> np.ndarray:
+    """The grid resampled onto the image (nearest cell), unknown outside it."""
+    width, height = size
+    cols = np.arange(width)
+    rows = np.arange(height)
+    x = view.x0_m + (cols + 0.5) / view.px_per_m
+    y = view.y1_m - (rows + 0.5) / view.px_per_m
+    r, _ = geometry.cell_of(np.zeros_like(y), y)
+    _, c = geometry.cell_of(x, np.zeros_like(x))
+    inside = geometry.contains(r[:, None], c[None, :])
+    cls = np.full((height, width), 1, dtype=np.uint8)
+    rr = np.clip(r, 0, geometry.height - 1)
+    cc = np.clip(c, 0, geometry.width - 1)
+    cls[inside] = classify(log_odds)[rr[:, None], cc[None, :]][inside]
+    img = np.empty((height, width, 3), dtype=np.uint8)
+    img[:] = UNKNOWN_BGR
+    img[cls == FREE] = FREE_BGR
+    img[cls == OCCUPIED] = OCCUPIED_BGR
+    return img
+
+
+def _pose_at(times_ns: np.ndarray, xy: np.ndarray, t_ns: int) -> np.ndarray | None:
+    if len(times_ns) == 0:
+        return None
+    i = int(np.clip(np.searchsorted(times_ns, t_ns, side="right") - 1, 0, len(times_ns) - 1))
+    return xy[i]
+
+
+def render_run(rec: ScannedRecording, max_side_px: int = 1400, px_per_m: float | None = None
+               ) -> tuple[np.ndarray, PlotSummary]:
+    """The run's picture as a BGR image, and what it shows."""
+    grid = None
+    paths: list[m.PlannedPath] = []
+    slam_t, slam_xy, truth_xy = [], [], []
+    pauses_ns: list[int] = []
+    losses_ns: list[int] = []
+    goal = None
+    last_tracking = None
+    for r in rec.messages:
+        if r.topic == "map/grid":
+            grid = r  # decoded once, the newest
+        elif r.topic == "plan/path":
+            p = r.decode()
+            if p.ok and len(p.points):
+                paths.append(p)
+            goal = (p.goal.x, p.goal.y)
+        elif r.topic == "slam/pose":
+            p = r.decode()
+            slam_t.append(r.log_time_ns)
+            slam_xy.append((p.robot.x_m, p.robot.y_m))
+        elif r.topic == "sim/truth":
+            t = r.decode()
+            truth_xy.append((t.robot_map.x_m, t.robot_map.y_m))
+        elif r.topic == "slam/tracking":
+            state = r.decode().state
+            if state == m.TrackingStatus.LOST and last_tracking != m.TrackingStatus.LOST:
+                losses_ns.append(r.log_time_ns)
+            last_tracking = state
+        elif r.topic == "perception/control":
+            if r.decode().action == m.PerceptionControl.PAUSE_MAPPING:
+                pauses_ns.append(r.log_time_ns)
+        elif r.topic == "executive/status":
+            st = r.decode()
+            if st.HasField("goal"):
+                goal = (st.goal.x, st.goal.y)
+    log_odds = geometry = None
+    if grid is not None:
+        log_odds, geometry = msg_to_grid(grid.decode())
+    slam = np.array(slam_xy, dtype=float).reshape(-1, 2)
+    truth = np.array(truth_xy, dtype=float).reshape(-1, 2)
+    pts = [slam, truth] + [np.array([(q.x, q.y) for q in p.points]) for p in paths]
+    if goal is not None:
+        pts.append(np.array([goal]))
+    x0, y0, x1, y1 = _region(log_odds, geometry, np.concatenate(pts) if pts else np.zeros((0, 2)))
+    scale = px_per_m or min(120.0, max_side_px / max(x1 - x0, y1 - y0))
+    view = _View(x0, y1, scale)
+    width, height = int(math.ceil((x1 - x0) * scale)), int(math.ceil((y1 - y0) * scale))
+    if log_odds is not None and geometry is not None:
+        img = _grid_image(log_odds, geometry, view, (width, height))
+    else:
+        img = np.full((height, width, 3), UNKNOWN_BGR, dtype=np.uint8)
+    thick = max(1, int(round(scale / 40)))
+    for i, p in enumerate(paths):
+        f = (i + 1) / len(paths)
+        colour = tuple(int(v) for v in PATH_OLD_BGR * (1 - f) + PATH_NEW_BGR * f)
+        line = view.px([q.x for q in p.points], [q.y for q in p.points])
+        cv2.polylines(img, [line], False, colour, thick + (1 if i == len(paths) - 1 else 0), cv2.LINE_AA)
+    if len(truth) > 1:
+        cv2.polylines(img, [view.px(truth[:, 0], truth[:, 1])], False, TRUTH_BGR, thick, cv2.LINE_AA)
+    if len(slam) > 1:
+        cv2.polylines(img, [view.px(slam[:, 0], slam[:, 1])], False, SLAM_BGR, thick, cv2.LINE_AA)
+    if len(slam):
+        cv2.circle(img, tuple(view.px(*slam[0])), 3 * thick + 2, SLAM_BGR, -1, cv2.LINE_AA)
+    times = np.array(slam_t, dtype=np.int64)
+    marker = 5 * thick + 4
+    for t_ns in pauses_ns:
+        at = _pose_at(times, slam, t_ns)
+        if at is not None:
+            c = view.px(*at)
+            tri = np.array([c + (0, -marker), c + (-marker, marker), c + (marker, marker)], dtype=np.int32)
+            cv2.polylines(img, [tri], True, PAUSE_BGR, thick + 1, cv2.LINE_AA)
+    for t_ns in losses_ns:
+        at = _pose_at(times, slam, t_ns)
+        if at is not None:
+            cv2.drawMarker(img, tuple(int(v) for v in view.px(*at)), LOST_BGR, cv2.MARKER_TILTED_CROSS,
+                           2 * marker, thick + 1, cv2.LINE_AA)
+    if goal is not None:
+        g = tuple(int(v) for v in view.px(*goal))
+        cv2.circle(img, g, marker, GOAL_BGR, thick + 1, cv2.LINE_AA)
+        cv2.drawMarker(img, g, GOAL_BGR, cv2.MARKER_CROSS, marker, thick, cv2.LINE_AA)
+    img = _decorate(img, scale, rec, len(paths))
+    summary = PlotSummary(Path(rec.path), img.shape[1], img.shape[0], scale, len(paths), len(slam), len(truth),
+                          len(pauses_ns), len(losses_ns))
+    return img, summary
+
+
+def _decorate(img: np.ndarray, px_per_m: float, rec: ScannedRecording, n_paths: int) -> np.ndarray:
+    """Title band above, legend and scale bar on a band below (never over the map)."""
+    h, w = img.shape[:2]
+    band = 110
+    width = max(w, 760)
+    out = np.full((h + band + 30, width, 3), 255, dtype=np.uint8)
+    out[30:30 + h, :w] = img
+    title = f"{rec.path.name}: {rec.duration_s:.1f} s"
+    cv2.putText(out, title, (8, 21), cv2.FONT_HERSHEY_SIMPLEX, 0.6, TEXT_BGR, 1, cv2.LINE_AA)
+    y = 30 + h + 22
+    entries = [("line", SLAM_BGR, "slam/pose trajectory"), ("line", TRUTH_BGR, "sim/truth robot_map"),
+               ("line", tuple(int(v) for v in PATH_NEW_BGR), f"planned paths ({n_paths}, older lighter)"),
+               ("goal", GOAL_BGR, "goal"), ("pause", PAUSE_BGR, "rate pause (mapping paused)"),
+               ("lost", LOST_BGR, "tracking lost"), ("box", OCCUPIED_BGR, "occupied"),
+               ("box", FREE_BGR, "free"), ("box", UNKNOWN_BGR, "unknown")]
+    for k, (kind, colour, text) in enumerate(entries):
+        x = 10 + (k % 3) * 250
+        yy = y + (k // 3) * 26
+        if kind == "line":
+            cv2.line(out, (x, yy - 5), (x + 28, yy - 5), colour, 3, cv2.LINE_AA)
+        elif kind == "goal":
+            cv2.circle(out, (x + 14, yy - 5), 7, colour, 2, cv2.LINE_AA)
+        elif kind == "pause":
+            cv2.polylines(out, [np.array([(x + 14, yy - 13), (x + 6, yy + 3), (x + 22, yy + 3)], np.int32)],
+                          True, colour, 2, cv2.LINE_AA)
+        elif kind == "lost":
+            cv2.drawMarker(out, (x + 14, yy - 5), colour, cv2.MARKER_TILTED_CROSS, 14, 2, cv2.LINE_AA)
+        else:
+            cv2.rectangle(out, (x + 6, yy - 12), (x + 22, yy + 2), colour, -1)
+            cv2.rectangle(out, (x + 6, yy - 12), (x + 22, yy + 2), TEXT_BGR, 1)
+        cv2.putText(out, text, (x + 36, yy), cv2.FONT_HERSHEY_SIMPLEX, 0.45, TEXT_BGR, 1, cv2.LINE_AA)
+    bar_px = int(round(px_per_m))
+    bx, by = width - bar_px - 20, 30 + h + band - 14
+    cv2.rectangle(out, (bx, by - 6), (bx + bar_px, by), TEXT_BGR, -1)
+    cv2.putText(out, "1 m", (bx + bar_px // 2 - 12, by - 10), cv2.FONT_HERSHEY_SIMPLEX, 0.45, TEXT_BGR, 1,
+                cv2.LINE_AA)
+    return out
+
+
+def plot_recording(path: str | Path, out_png: str | Path, max_side_px: int = 1400) -> PlotSummary:
+    """Draw a recording's run and write it as a PNG."""
+    img, summary = render_run(scan(path, PLOT_TOPICS), max_side_px)
+    out_png = Path(out_png)
+    out_png.parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(out_png), img):
+        raise OSError(f"could not write {out_png}")
+    summary.path = out_png
+    return summary

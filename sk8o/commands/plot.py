@@ -1,0 +1,35 @@
+"""`sk8o plot FILE.mcap -o out.png`: the picture of a run."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "plot", help="draw a recording's run as a PNG",
+        description="The last occupancy grid, every planned path (older ones lighter), the SLAM and "
+        "ground-truth trajectories, the goal, and markers where mapping was paused for excessive "
+        "rates and where tracking was lost; with a legend and a 1 m scale bar.")
+    p.add_argument("file", type=Path, help="MCAP recording")
+    p.add_argument("-o", "--output", type=Path, default=Path("run.png"), help="PNG to write (default run.png)")
+    p.add_argument("--max-side", type=int, default=1400, metavar="PX",
+                   help="longest side of the map in pixels (default 1400; at most 120 px per metre)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from bus.recording import RecordingError
+    from debug.plot import NothingToPlotError, plot_recording
+
+    try:
+        summary = plot_recording(args.file, args.output, args.max_side)
+    except (RecordingError, NothingToPlotError, OSError) as exc:
+        print(f"sk8o plot: {exc}", file=sys.stderr)
+        return 2
+    print(f"wrote {summary.path} ({summary.width_px}x{summary.height_px} px, {summary.px_per_m:.0f} px/m): "
+          f"{summary.paths} paths, {summary.slam_poses} poses, {summary.rate_pauses} rate pauses, "
+          f"{summary.tracking_losses} tracking losses")
+    return 0

@@ -1,0 +1,30 @@
+"""sk8o plot: the PNG shows the grid, trajectories, the goal and the incident markers."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from debug.plot import GOAL_BGR, LOST_BGR, OCCUPIED_BGR, PAUSE_BGR, SLAM_BGR, TRUTH_BGR, render_run, PLOT_TOPICS
+from debug.scan import scan
+from sk8o.cli import main as sk8o
+
+
+def count_colour(img: np.ndarray, bgr) -> int:
+    return int(np.count_nonzero(np.all(img == np.array(bgr, dtype=np.uint8), axis=-1)))
+
+
+def test_plot_draws_trajectories_goal_and_one_marker_per_incident(mission_recording):
+    img, summary = render_run(scan(mission_recording, PLOT_TOPICS))
+    assert summary.rate_pauses == 1 and summary.tracking_losses == 1
+    assert summary.slam_poses > 0 and summary.truth_poses > summary.slam_poses  # no pose while covered
+    for colour in (SLAM_BGR, TRUTH_BGR, GOAL_BGR, PAUSE_BGR, LOST_BGR, OCCUPIED_BGR):
+        assert count_colour(img, colour) > 20, colour
+
+
+def test_plot_cli_writes_a_readable_png(mission_recording, tmp_path, capsys):
+    out = tmp_path / "run.png"
+    assert sk8o(["plot", str(mission_recording), "-o", str(out)]) == 0
+    img = cv2.imread(str(out))
+    assert img is not None and img.shape[0] > 300 and img.shape[1] > 300
+    assert "1 rate pauses, 1 tracking losses" in capsys.readouterr().out
