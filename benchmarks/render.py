@@ -54,7 +54,8 @@ def time_renders(world_name: str, frames: int) -> dict:
         if k % 10 == 0:
             features.append(len(orb.detect(cv2.cvtColor(frame.colour, cv2.COLOR_RGB2GRAY), None)))
     ms = np.array(times) * 1000.0
-    return {"world": world_name, "median_ms": float(np.median(ms)), "p90_ms": float(np.percentile(ms, 90)),
+    return {"world": world_name, "median_ms": float(np.median(ms)), "min_ms": float(ms.min()),
+            "p90_ms": float(np.percentile(ms, 90)),
             "max_ms": float(ms.max()), "valid": float(np.mean(valid)), "orb": float(np.mean(features))}
 
 
@@ -79,9 +80,10 @@ def main() -> None:
     cv2.setNumThreads(1)
 
     rows = [time_renders(name, args.frames) for name in ("lab", "hall", "cluttered")]
-    print(f"{'world':<10} {'median ms':>10} {'p90 ms':>8} {'max ms':>8} {'valid depth':>12} {'ORB':>6}   (640x480)")
+    print(f"{'world':<10} {'median ms':>10} {'min ms':>7} {'p90 ms':>8} {'max ms':>8} {'valid depth':>12} {'ORB':>6}"
+          "   (640x480)")
     for r in rows:
-        print(f"{r['world']:<10} {r['median_ms']:>10.1f} {r['p90_ms']:>8.1f} {r['max_ms']:>8.1f} "
+        print(f"{r['world']:<10} {r['median_ms']:>10.1f} {r['min_ms']:>7.1f} {r['p90_ms']:>8.1f} {r['max_ms']:>8.1f} "
               f"{r['valid']:>11.0%} {r['orb']:>6.0f}")
     print()
     lock = [lockstep_speed(name, args.sim_seconds) for name in ("lab", "hall")]
