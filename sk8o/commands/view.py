@@ -1,0 +1,60 @@
+"""`sk8o view [FILE.mcap]`: the live bus or a recording in the Foxglove app (WebSocket server)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from sk8o.busargs import add_bus_arguments, bus_config_from_args
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "view", help="Foxglove WebSocket view of the bus or a recording",
+        description="Start a Foxglove WebSocket server: with FILE, play the recording with play/pause/"
+        "seek/speed from the Foxglove app; without, stream the live bus. Grid, robot pose and "
+        "transforms, path/goal/carrot markers, camera images, the tree as text and every bus topic. "
+        "Open the app on ws://HOST:PORT and load docs/foxglove-layout.json.")
+    p.add_argument("file", type=Path, nargs="?", default=None, help="MCAP recording (default: the live bus)")
+    p.add_argument("--host", default="127.0.0.1", help="address to serve on (default 127.0.0.1)")
+    p.add_argument("--port", type=int, default=8765, help="port (default 8765; 0 picks a free one)")
+    p.add_argument("--rate", type=float, default=1.0, help="initial playback speed of a recording")
+    p.add_argument("--loop", action="store_true", help="start the recording again at its end")
+    p.add_argument("--start-paused", action="store_true",
+                   help="wait for the app's play button instead of playing when the first client subscribes")
+    add_bus_arguments(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    import threading
+
+    from bus.node import install_signal_handlers
+    from bus.recording import RecordingError
+    from debug.view import FoxgloveView, serve_live
+
+    stop = threading.Event()
+    install_signal_handlers(stop)
+    try:
+        view = FoxgloveView(args.file, args.host, args.port, args.rate, args.loop, not args.start_paused)
+    except (RecordingError, ValueError, RuntimeError) as exc:
+        print(f"sk8o view: {exc}", file=sys.stderr)
+        return 2
+    print(f"Foxglove server on ws://{args.host}:{view.port} "
+          f"({'recording ' + str(args.file) if args.file else 'live bus'}); Ctrl-C to stop", flush=True)
+    try:
+        if args.file is not None:
+            while not stop.wait(0.5):
+                pass
+        else:
+            from bus import Bus, Node
+
+            node = Node("view", Bus(bus_config_from_args(args)))
+            try:
+                serve_live(view, node, stop)
+            finally:
+                node.close()
+    finally:
+        view.close()
+    return 0

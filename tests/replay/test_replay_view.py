@@ -1,0 +1,86 @@
+"""sk8o view: a Foxglove protocol client receives the grid, the pose and the tree status."""
+
+from __future__ import annotations
+
+import json
+import threading
+from pathlib import Path
+
+from foxglove_schemas_protobuf.Grid_pb2 import Grid
+from foxglove_schemas_protobuf.PoseInFrame_pb2 import PoseInFrame
+
+from debug.view import POSE_TOPIC, TREE_TEXT_TOPIC, FoxgloveView, serve_live
+
+from foxglove_client import collect  # noqa: E402 - tests/replay is on sys.path (rootdir conftest)
+
+
+def test_view_of_a_recording_advertises_and_streams_grid_pose_and_tree(mission_recording):
+    view = FoxgloveView(mission_recording, port=0, rate=20.0)
+    try:
+        channels, got = collect(f"ws://127.0.0.1:{view.port}", ["/map/grid", POSE_TOPIC, TREE_TEXT_TOPIC])
+    finally:
+        view.close()
+    assert channels["/map/grid"]["schemaName"] == "foxglove.Grid"
+    assert channels[POSE_TOPIC]["schemaName"] == "foxglove.PoseInFrame"
+    assert {"/camera/colour", "/plan/markers", "/tf", "/executive/log"} <= set(channels)
+    grid = Grid.FromString(got["/map/grid"][0])
+    assert grid.column_count == 200 and grid.cell_size.x == 0.1
+    pose = PoseInFrame.FromString(got[POSE_TOPIC][0])
+    assert pose.frame_id == "map" and pose.pose.orientation.w != 0.0
+    tree = json.loads(got[TREE_TEXT_TOPIC][0])
+    assert tree["lines"][0].startswith("[RUNNING] reach goal") and "command" in tree["text"]
+
+
+def test_view_of_the_live_bus_streams_what_is_published(bus_pair):
+    from bus.node import Node
+    from bus.wait import wait_for_match
+    from bus_schemas import sk8o_msgs_pb2 as m
+
+    listener, talker = bus_pair
+    view_node = Node("view", listener)
+    view = FoxgloveView(None, port=0)
+    stop = threading.Event()
+    feeder = threading.Thread(target=serve_live, args=(view, view_node, stop), daemon=True)
+    feeder.start()
+    pub_node = Node("perception", talker)
+    pub = pub_node.publisher("slam/pose")
+    assert wait_for_match(pub)
+    pose = m.SlamPose(frame_id="map")
+    pose.robot.x_m, pose.robot.y_m = 1.5, -0.5
+    result: dict = {}
+
+    def client() -> None:
+        result["value"] = collect(f"ws://127.0.0.1:{view.port}", [POSE_TOPIC], timeout_s=20.0)
+
+    th = threading.Thread(target=client)
+    th.start()
+    while th.is_alive():  # the client may subscribe at any moment: publish until it has a message
+        pub.publish(pose)
+        th.join(0.05)
+    stop.set()
+    feeder.join(2.0)
+    view.close()
+    pub_node.close()
+    view_node.close()
+    _, got = result["value"]
+    received = PoseInFrame.FromString(got[POSE_TOPIC][0])
+    assert (received.pose.position.x, received.pose.position.y) == (1.5, -0.5)
+
+
+def test_sk8o_view_command_serves_a_recording_to_a_foxglove_client(mission_recording):
+    import re
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-m", "sk8o.cli", "view", str(mission_recording), "--port", "0",
+                             "--rate", "20"], stdout=subprocess.PIPE, text=True,
+                            cwd=Path(__file__).resolve().parents[2])  # `debug` imports from the repo root
+    try:
+        line = proc.stdout.readline()
+        port = int(re.search(r"ws://127\.0\.0\.1:(\d+)", line).group(1))
+        channels, got = collect(f"ws://127.0.0.1:{port}", ["/map/grid", POSE_TOPIC, TREE_TEXT_TOPIC])
+    finally:
+        proc.terminate()
+        proc.wait(10)
+    assert proc.returncode == 0
+    assert all(got.values()) and channels["/map/grid"]["encoding"] == "protobuf"
