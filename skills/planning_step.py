@@ -6,11 +6,12 @@ skills/planning.
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
-from bus.gridmap import OCCUPIED, OutsideGridError, classify
+from bus.gridmap import OCCUPIED, GridGeometry, OutsideGridError, classify
 from skills.context import ExecutiveContext
 from skills.inputs import GridView
 from skills.planning import PlanningError, inflate, plan_path, plan_to_msg
@@ -63,6 +64,36 @@ def path_blocked(grid: GridView, path_xy: np.ndarray, params: dict[str, Any],
     return bool(mask[rows[inside], cols[inside]].any())
 
 
+MAX_PLANNING_EXTENT_M = 200.0
+
+
+def cover_points(log_odds: np.ndarray, geometry: GridGeometry, points: list[tuple[float, float]],
+                 margin_m: float = 2.0) -> tuple[np.ndarray, GridGeometry]:
+    """The grid padded with unknown cells so that every point lies inside (goals beyond the map).
+
+    Beyond the mapped area nothing is known, which is exactly what unknown cells say; the planner's
+    second pass may route through them and the replan policy corrects the route as the map grows.
+    """
+    g = geometry
+    xs = [p[0] for p in points]
+    ys = [p[1] for p in points]
+    c = g.cell_size_m
+    x0, y0 = g.origin_x_m, g.origin_y_m
+    x1, y1 = x0 + g.width * c, y0 + g.height * c
+    pad_left = max(0, int(np.ceil((x0 - (min(xs) - margin_m)) / c)))
+    pad_right = max(0, int(np.ceil((max(xs) + margin_m - x1) / c)))
+    pad_down = max(0, int(np.ceil((y0 - (min(ys) - margin_m)) / c)))
+    pad_up = max(0, int(np.ceil((max(ys) + margin_m - y1) / c)))
+    if not (pad_left or pad_right or pad_down or pad_up):
+        return log_odds, geometry
+    new = GridGeometry(c, g.width + pad_left + pad_right, g.height + pad_down + pad_up,
+                       x0 - pad_left * c, y0 - pad_down * c)
+    if max(new.width, new.height) * c > MAX_PLANNING_EXTENT_M:
+        raise OutsideGridError(f"goal is more than {MAX_PLANNING_EXTENT_M:.0f} m from the mapped area")
+    padded = np.pad(log_odds, ((pad_down, pad_up), (pad_left, pad_right)), constant_values=0.0)
+    return padded, new
+
+
 def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: dict[str, Any], *,
               trigger: str, keep_unless_shorter_by_m: float | None = None) -> tuple[bool, str]:
     """Plan from the current pose; adopt and publish the path. Returns (ok, what happened)."""
@@ -75,7 +106,8 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
     if grid is None:
         return False, "no map yet"
     try:
-        result = plan_path(grid.log_odds, grid.geometry, pose[:2], goal,
+        log_odds, geometry = cover_points(grid.log_odds, grid.geometry, [pose[:2], goal])
+        result = plan_path(log_odds, geometry, pose[:2], goal,
                            planner=params.get("planner", "bfs"),
                            inflation_cells=int(params.get("inflation_cells", 2)),
                            allow_unknown=bool(params.get("allow_unknown", True)))
@@ -92,11 +124,15 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
         if result.length_m > old_left - keep_unless_shorter_by_m:
             return True, f"kept path ({old_left:.2f} m left; new {result.length_m:.2f} m not shorter by " \
                          f"{keep_unless_shorter_by_m:.2f} m)"
-    ctx.blackboard.set("path", np.asarray(result.path_xy))
+    path_xy = np.array(result.path_xy, dtype=float)
+    if not result.goal_snapped:  # end exactly on the goal, not on its cell's centre
+        path_xy[-1] = goal
+    ctx.blackboard.set("path", path_xy)
     ctx.blackboard.set("path_id", plan_id)
     if plan_id > 1:
         ctx.counters["replans"] += 1
-    ctx.publish_path(plan_to_msg(result, pose[:2], goal, ctx.now_ns, plan_id=plan_id, trigger=trigger))
+    adopted = replace(result, path_xy=path_xy)
+    ctx.publish_path(plan_to_msg(adopted, pose[:2], goal, ctx.now_ns, plan_id=plan_id, trigger=trigger))
     return True, f"path {plan_id}: {result.length_m:.2f} m via {result.pass_used} ({result.planner})"
 
 
