@@ -137,3 +137,23 @@ def _run_script(bus_pair) -> list[bytes]:
 
 def test_same_input_sequence_gives_identical_tree_output_twice(bus_pair):
     assert _run_script(bus_pair) == _run_script(bus_pair)
+
+
+def test_sk8o_mission_pause_from_another_process_pauses_the_executive(harness, bus_pair):
+    import subprocess
+    import sys
+
+    from tests.conftest import python_env
+
+    _drive(harness, 5)
+    endpoint = bus_pair[0].config.listen[0]
+    proc = subprocess.Popen([sys.executable, "-m", "sk8o.cli", "mission", "pause", "--reason", "coffee",
+                             "--connect", endpoint, "--no-scouting", "--timeout", "30"],
+                            env=python_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert harness.exe.inputs.wait_for("executive/command", 1, timeout_s=30)
+    cmd, _ = harness.tick()
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0, err
+    assert "paused" in out and "coffee" in out
+    assert harness.exe.executive.state == S.PAUSED
+    assert (cmd.speed_mps, cmd.yaw_rate_rps) == (0.0, 0.0)

@@ -1,0 +1,89 @@
+"""`sk8o node slam`: camera/rgbd in, slam/pose and slam/tracking out, in the floor-aligned map frame.
+
+The node waits for `perception/floor` before it publishes poses: SLAM's own frame is the first
+camera's, and only the floor plane turns it into the map frame planning and control use.
+"""
+
+from __future__ import annotations
+
+import threading
+
+from bus import Bus, Clock, Node
+from bus.camera import BadFrameError, frame_from_msg
+from bus.geometry import make_transform, rotation_from_quaternion
+from bus.node import Received
+from perception.pipeline import _STATE, pose_message
+from perception.slam import SlamCore
+from bus_schemas import sk8o_msgs_pb2 as m
+
+TRACKING_PERIOD_NS = 1_000_000_000
+
+
+class SlamNode(Node):
+    def __init__(self, bus: Bus | None = None, clock: Clock | None = None, backend: str = "orb",
+                 config: dict | None = None) -> None:
+        super().__init__("slam", bus, clock)
+        self.core = SlamCore(backend, config)
+        self.aligned = False
+        self.bad_frames = 0
+        self._frame: Received | None = None
+        self._last_seq = 0
+        self._last_state = None
+        self._last_tracking_ns = 0
+        self._wake = threading.Event()
+        self.subscribe("camera/rgbd", self._on_frame)
+        self.subscribe("perception/floor", self._on_floor)
+        self._worker = threading.Thread(target=self._run, name="slam-track", daemon=True)
+        self._worker.start()
+
+    def _on_frame(self, r: Received) -> None:
+        self._frame = r  # newest only: tracking a stale frame helps nobody
+        self._wake.set()
+
+    def _on_floor(self, r: Received) -> None:
+        f = r.msg
+        if f.valid and not self.aligned:
+            q = f.r_floor_camera
+            self.core.set_floor_alignment(make_transform(rotation_from_quaternion(q.x, q.y, q.z, q.w),
+                                                         (0.0, 0.0, f.camera_height_m)))
+            self.aligned = True
+
+    def _run(self) -> None:
+        while not self.stop_event.is_set():
+            if not self._wake.wait(0.2):
+                continue
+            self._wake.clear()
+            r = self._frame
+            if r is None or r.seq == self._last_seq:
+                continue
+            self._last_seq = r.seq
+            try:
+                self.process(r.msg)
+            except Exception as exc:  # noqa: BLE001 - keep tracking the next frame
+                self._report("slam", f"{type(exc).__name__}: {exc}")
+
+    def process(self, msg: m.RgbdFrame) -> None:
+        try:
+            frame = frame_from_msg(msg)
+        except BadFrameError as exc:
+            self.bad_frames += 1
+            self._report("camera/rgbd", str(exc))
+            return
+        out = self.core.process(frame)
+        stamp = frame.stamp_ns
+        state = _STATE[out.state]
+        if out.state.has_pose and self.aligned:
+            self.publish("slam/pose", pose_message(out.T_map_camera, stamp, out.rates, "slam"), stamp)
+        if state != self._last_state or stamp - self._last_tracking_ns >= TRACKING_PERIOD_NS:
+            t = m.TrackingStatus(state=state, inliers=int(out.quality.inliers),
+                                 matches=int(out.quality.matches), reason=out.reason, backend=self.core.backend)
+            t.timestamp.FromNanoseconds(stamp)
+            self.publish("slam/tracking", t, stamp)
+            self._last_state, self._last_tracking_ns = state, stamp
+
+
+def run_slam_node(bus_config=None, backend: str = "orb") -> int:
+    node = SlamNode(Bus(bus_config), backend=backend)
+    node._owns_bus = True
+    node.spin()
+    return 0
