@@ -36,8 +36,16 @@ def sample_path(path_xy: np.ndarray, step_m: float) -> np.ndarray:
 
 
 def distance_to_path(pose: tuple[float, float, float], path_xy: np.ndarray) -> float:
-    pts = sample_path(path_xy, 0.05)
-    return float(np.min(np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1])))
+    """Shortest distance from the robot to the polyline (exact, per segment)."""
+    path_xy = np.asarray(path_xy, dtype=float).reshape(-1, 2)
+    p = np.array(pose[:2], dtype=float)
+    if len(path_xy) == 1:
+        return float(np.hypot(*(path_xy[0] - p)))
+    a, b = path_xy[:-1], path_xy[1:]
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12), 0.0, 1.0)
+    closest = a + ab * t[:, None]
+    return float(np.min(np.hypot(closest[:, 0] - p[0], closest[:, 1] - p[1])))
 
 
 def remaining_length_m(pose: tuple[float, float, float], path_xy: np.ndarray) -> float:
