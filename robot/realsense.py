@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import logging
 import threading
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
@@ -162,13 +163,19 @@ class RealSenseSource:
         """The next aligned frame; :class:`CameraLostError` when none arrives within the timeout."""
         if self._pipeline is None:
             raise RealSenseError("RealSenseSource.read() before start()")
-        ok, frameset = self._pipeline.try_wait_for_frames(int(self.settings.timeout_s * 1000))
-        if not ok:
-            raise CameraLostError(f"no frames from the RealSense for {self.settings.timeout_s:.1f} s")
+        # A frameset with only one of the two streams (start-up, a dropped frame) is skipped.
+        deadline_ns = time.monotonic_ns() + int(self.settings.timeout_s * 1e9)
+        while True:
+            wait_ms = max(1, (deadline_ns - time.monotonic_ns()) // 1_000_000)
+            ok, frameset = self._pipeline.try_wait_for_frames(int(wait_ms))
+            if not ok:
+                raise CameraLostError(f"no frames from the RealSense for {self.settings.timeout_s:.1f} s")
+            if frameset.get_depth_frame() and frameset.get_color_frame():
+                break
+            if time.monotonic_ns() >= deadline_ns:
+                raise CameraLostError(f"no frameset with both depth and colour for {self.settings.timeout_s:.1f} s")
         aligned = self._align.process(frameset)
         depth, colour = aligned.get_depth_frame(), aligned.get_color_frame()
-        if not depth or not colour:
-            raise CameraLostError("a frameset without both depth and colour arrived")
         colour_rgb = np.asanyarray(colour.get_data())
         if colour.get_profile().format() == self._rs.format.bgr8:
             colour_rgb = colour_rgb[..., ::-1]

@@ -8,6 +8,7 @@ Used by the tests and to turn simulator frames into recordings the robot softwar
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Iterable
 
@@ -41,11 +42,13 @@ def _video_stream(rs, kind, fmt, bpp: int, uid: int, k: Intrinsics, fps: int):
 
 
 def write_recording(path: str | Path, frames: Iterable[RgbdFrame], fps: int = 15,
-                    depth_scale_m: float = 0.001, serial: str = "000000000000") -> int:
+                    depth_scale_m: float = 0.001, serial: str = "000000000000", paced: bool = True) -> int:
     """Record ``frames`` (all of one size and intrinsics) at ``fps``; returns the number written.
 
     Depth is stored in units of ``depth_scale_m`` (the D455 default is 1 mm), converted from the
-    frames' millimetres; the depth_units option of the recorded sensor says which.
+    frames' millimetres; the depth_units option of the recorded sensor says which. The recorder
+    stamps each frame with its arrival time, and real-time playback follows those stamps, so
+    ``paced`` feeds the frames at ``fps`` on the wall clock (unpaced, they would replay as one burst).
     """
     import pyrealsense2 as rs
 
@@ -82,7 +85,10 @@ def write_recording(path: str | Path, frames: Iterable[RgbdFrame], fps: int = 15
     depth_sensor.start(queue)
     colour_sensor.start(queue)
     scale = 0.001 / depth_scale_m
+    t0 = time.monotonic()
     for n, f in enumerate(frames):
+        if paced:
+            time.sleep(max(0.0, t0 + n / fps - time.monotonic()))
         depth = np.clip(np.rint(f.depth_mm * scale), 0, 65535).astype(np.uint16) if scale != 1.0 else f.depth_mm
         for sensor, profile, pixels, bpp in ((depth_sensor, depth_profile, np.ascontiguousarray(depth), 2),
                                              (colour_sensor, colour_profile, np.ascontiguousarray(f.colour), 3)):

@@ -37,11 +37,13 @@ def recording(tmp_path_factory, sim_frames):
 
 
 def test_recording_plays_back_with_the_recorded_intrinsics_and_depth_scale(recording, sim_frames):
-    settings = RealSenseSettings(width=SMALL.width, height=SMALL.height, recording=recording, realtime=False)
+    settings = RealSenseSettings(width=SMALL.width, height=SMALL.height, recording=recording, realtime=True,
+                                 timeout_s=0.3)
     with RealSenseSource(settings) as source:
         frames = list(source.frames())
         assert source.depth_scale_m == pytest.approx(0.001, rel=1e-6)
-    assert len(frames) >= len(sim_frames) - 1
+    # The pipeline's syncer may drop the first pair while it starts.
+    assert len(frames) >= len(sim_frames) - 2
     k = frames[0].intrinsics
     assert (k.width, k.height) == (SMALL.width, SMALL.height)
     assert (k.fx, k.fy, k.cx, k.cy) == pytest.approx((SMALL.fx, SMALL.fy, SMALL.cx, SMALL.cy), rel=1e-6)
@@ -59,7 +61,7 @@ def test_recording_plays_back_with_the_recorded_intrinsics_and_depth_scale(recor
 def test_depth_in_other_units_arrives_in_millimetres(tmp_path, sim_frames):
     path = tmp_path / "coarse.db3"
     write_recording(path, sim_frames[:3], depth_scale_m=0.002)
-    settings = RealSenseSettings(recording=path, realtime=False)
+    settings = RealSenseSettings(recording=path, realtime=True, timeout_s=0.3)
     with RealSenseSource(settings) as source:
         frame = next(source.frames())
         assert source.depth_scale_m == pytest.approx(0.002, rel=1e-6)
@@ -78,7 +80,8 @@ def test_recording_reaches_camera_rgbd_on_the_bus(bus_pair, recording):
         first.set()
 
     listener.subscribe("camera/rgbd", on_frame)
-    node = RealSenseNode(node_bus, settings=RealSenseSettings(recording=recording, realtime=True))
+    settings = RealSenseSettings(recording=recording, realtime=True, timeout_s=0.3)
+    node = RealSenseNode(node_bus, settings=settings)
     try:
         assert first.wait(10.0), "no camera/rgbd frame arrived"
         assert node.finished.wait(10.0)
