@@ -223,15 +223,17 @@ class RealSenseNode(Node):
     """Publishes `camera/rgbd` from a :class:`RealSenseSource` on a thread of its own."""
 
     def __init__(self, bus: Bus | None = None, clock: Clock | None = None, *,
-                 settings: RealSenseSettings | None = None, name: str = "realsense") -> None:
+                 settings: RealSenseSettings | None = None, source: RealSenseSource | None = None,
+                 name: str = "realsense") -> None:
         super().__init__(name, bus, clock)
         try:
-            self.source = RealSenseSource(settings, self.clock).start()
+            self.source = source or RealSenseSource(settings, self.clock).start()
         except Exception:
             super().close()  # no camera: leave no token or session behind
             raise
         self.publisher("camera/rgbd")
         self.lost = False
+        self.lost_event = threading.Event()  # set while the camera is lost (tests, status)
         self.outages = 0
         self.finished = threading.Event()
         th = threading.Thread(target=self._loop, name=f"{name}:frames", daemon=True)
@@ -249,6 +251,7 @@ class RealSenseNode(Node):
                     return
                 if not self.lost:
                     self.lost = True
+                    self.lost_event.set()
                     self.outages += 1
                     self._stats["camera"].callback_errors += 1
                     log.error("%s: camera lost: %s; publishing nothing until frames return", self.name, exc)
@@ -259,6 +262,7 @@ class RealSenseNode(Node):
                 continue
             if self.lost:
                 self.lost = False
+                self.lost_event.clear()
                 log.warning("%s: camera back after an outage", self.name)
             self.publish("camera/rgbd", frame_to_msg(frame, "realsense"), stamp_ns=frame.stamp_ns)
 

@@ -128,3 +128,66 @@ def test_frames_stopping_raises_camera_lost_on_a_live_source(recording):
 def test_depth_scale_conversion_keeps_invalid_zero():
     raw = np.array([[0, 500, 1000]], np.uint16)
     assert depth_to_mm(raw, 0.002).tolist() == [[0, 1000, 2000]]
+
+
+class ScriptedCamera:
+    """Stands in for a started RealSenseSource: frames put in arrive; an empty queue times out."""
+
+    def __init__(self, timeout_s: float = 0.05) -> None:
+        import queue
+
+        self.settings = RealSenseSettings(timeout_s=timeout_s)
+        self.frames: "queue.Queue" = queue.Queue()
+        self.count = 0
+
+    def read(self):
+        import queue
+
+        try:
+            frame = self.frames.get(timeout=self.settings.timeout_s)
+        except queue.Empty:
+            raise CameraLostError("no frames from the RealSense for 0.1 s") from None
+        self.count += 1
+        return frame
+
+    def playback_finished(self) -> bool:
+        return False
+
+    def stop(self) -> None:
+        pass
+
+
+def test_camera_lost_publishes_nothing_logs_once_and_recovers(bus_pair, sim_frames, caplog):
+    listener_bus, node_bus = bus_pair
+    listener = Node("listener", listener_bus)
+    got = []
+    arrived = threading.Condition()
+
+    def on_frame(r):
+        with arrived:
+            got.append(r)
+            arrived.notify_all()
+
+    listener.subscribe("camera/rgbd", on_frame)
+    camera = ScriptedCamera()
+    node = RealSenseNode(node_bus, source=camera)
+    try:
+        from bus.wait import wait_for_match
+
+        assert wait_for_match(node.publisher("camera/rgbd"))
+        camera.frames.put(sim_frames[0])
+        with arrived:
+            assert arrived.wait_for(lambda: len(got) == 1, 5.0)
+        assert node.lost_event.wait(5.0)  # the queue ran dry: lost
+        published = node.stats()["camera/rgbd"]["published"]
+        camera.frames.put(sim_frames[1])
+        with arrived:
+            assert arrived.wait_for(lambda: len(got) == 2, 5.0)
+        assert published == 1
+        assert node.outages >= 1
+    finally:
+        node.close()
+        listener.close()
+    lost_logs = [r for r in caplog.records if "camera lost" in r.getMessage()]
+    assert lost_logs and lost_logs[0].levelname == "ERROR"
+    assert any("camera back" in r.getMessage() for r in caplog.records)
