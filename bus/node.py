@@ -50,13 +50,24 @@ class TopicStats:
     last_error: str = ""
 
 
+class BusOpenError(RuntimeError):
+    """The Zenoh session cannot be opened (no router at the endpoint, port taken, bad config)."""
+
+
 class Bus:
     """One Zenoh session plus the robot name that prefixes every key."""
 
     def __init__(self, config: BusConfig | None = None) -> None:
         self.config = config or BusConfig()
         self.robot = self.config.robot
-        self.session = zenoh.open(self.config.to_zenoh())
+        try:
+            self.session = zenoh.open(self.config.to_zenoh())
+        except zenoh.ZError as exc:
+            c = self.config
+            where = ", ".join(f"{k} {', '.join(v)}" for k, v in (("connect", c.connect), ("listen", c.listen)) if v)
+            hint = " Is the router running ('sk8o router')?" if c.mode == "client" or c.connect else ""
+            raise BusOpenError(f"cannot open the Zenoh session (mode {c.mode}{', ' + where if where else ''}): "
+                               f"{str(exc).split('  at ')[0].rstrip('!. ')}.{hint}") from None
         self._closed = False
 
     def key(self, name: str) -> str:

@@ -88,8 +88,13 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    from bus.node import BusOpenError
+
     try:
         return int(args.func(args) or 0)
+    except BusOpenError as exc:
+        print(f"sk8o {args.command}: {exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         return 130
 
