@@ -150,7 +150,8 @@ class TreeAt:
 
 def tree_at(path: str | Path, t_s: float, scanned: ScannedRecording | None = None) -> TreeAt:
     """The last tree snapshot at or before ``t_s`` seconds, with blackboard values and its inputs."""
-    rec = scanned or scan(path, ("executive/tree",) + INPUT_TOPICS)
+    # Ticks log before their outputs and after their inputs: a second past T holds everything needed.
+    rec = scanned or scan(path, ("executive/tree",) + INPUT_TOPICS, until_s=t_s + 1.0)
     blackboard: dict[str, object] = {}
     chosen: RecordedMessage | None = None
     chosen_snap = None
@@ -164,8 +165,9 @@ def tree_at(path: str | Path, t_s: float, scanned: ScannedRecording | None = Non
             blackboard[kv.key] = _json_or_text(kv.value)
         chosen, chosen_snap = r, snap
     if chosen is None or chosen_snap is None:
-        raise NoTreeError(f"{rec.path}: no executive/tree snapshot at or before t = {t_s:.2f} s "
-                          f"(the recording spans 0 .. {rec.duration_s:.2f} s)")
+        first_s = _first_tree_s(rec)
+        where = "the recording has none" if math.isnan(first_s) else f"the first is at {first_s:.2f} s"
+        raise NoTreeError(f"{rec.path}: no executive/tree snapshot at or before t = {t_s:.2f} s ({where})")
     inputs_by_ref = {(r.topic, r.seq): r for r in rec.messages if r.topic in INPUT_TOPICS}
     tick_ns = chosen_snap.timestamp.ToNanoseconds()
     inputs = []
@@ -179,6 +181,11 @@ def tree_at(path: str | Path, t_s: float, scanned: ScannedRecording | None = Non
     return TreeAt(rec.rel_s(chosen.log_time_ns), chosen_snap.tick, chosen_snap.mission, chosen_snap.root_status,
                   {"speed_mps": c.speed_mps, "yaw_rate_rps": c.yaw_rate_rps, "source": c.source}, nodes,
                   blackboard, [kv.key for kv in chosen_snap.blackboard_changes], inputs)
+
+
+def _first_tree_s(rec: ScannedRecording) -> float:
+    trees = [r for r in rec.messages if r.topic == "executive/tree"]
+    return rec.rel_s(trees[0].log_time_ns) if trees else math.nan
 
 
 def _json_or_text(value: str) -> object:

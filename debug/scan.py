@@ -1,19 +1,24 @@
 """One selective pass over a recording: every topic counted, only the wanted topics kept.
 
 Camera frames are the bulk of a recording; the decision tools count them and never decode them, which
-keeps a 10-minute recording's inspection well under the time of reading its frames.
+keeps a 10-minute recording's inspection well under the time of reading its frames. The MCAP data
+section is walked here with struct offsets on a memory map (the mcap package's StreamReader parses
+every field of every record in Python, about four times slower on camera-heavy files). A record cut
+off by a crash ends the walk: the file reads up to its last complete record, finished or not.
 """
 
 from __future__ import annotations
 
 import fnmatch
+import mmap
+import struct
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable
+from typing import Iterable, Iterator
 
-from mcap.records import Channel, Message as McapMessage, Metadata, Schema
+import zstandard
 
-from bus.recording import RecordedMessage, RecordingError, iter_records
+from bus.recording import RecordedMessage, RecordingError
 
 
 @dataclass
@@ -59,48 +64,150 @@ class ScannedRecording:
         return self.metadata.get("sk8o", {})
 
 
-def scan(path: str | Path, keep: Iterable[str] = ()) -> ScannedRecording:
-    """Read ``path`` once (finished or cut off), keeping messages of topics matching ``keep``."""
+MAGIC = b"\x89MCAP0\r\n"
+OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK, OP_METADATA, OP_DATA_END = 0x02, 0x03, 0x04, 0x05, 0x06, 0x0C, 0x0F
+_HEAD = struct.Struct("<BQ")
+_MSG = struct.Struct("<HIQQ")  # channel id, sequence, log time, publish time
+_CHUNK = struct.Struct("<QQQI")  # start, end, uncompressed size, uncompressed crc
+_U16 = struct.Struct("<H")
+_U32 = struct.Struct("<I")
+_U64 = struct.Struct("<Q")
+
+
+def _string(buf, at: int) -> tuple[str, int]:
+    (n,) = _U32.unpack_from(buf, at)
+    return bytes(buf[at + 4:at + 4 + n]).decode("utf-8"), at + 4 + n
+
+
+def _string_map(buf, at: int) -> tuple[dict[str, str], int]:
+    (n,) = _U32.unpack_from(buf, at)
+    out: dict[str, str] = {}
+    pos, end = at + 4, at + 4 + n
+    while pos < end:
+        key, pos = _string(buf, pos)
+        value, pos = _string(buf, pos)
+        out[key] = value
+    return out, end
+
+
+def _records(buf, start: int, end: int) -> Iterator[tuple[int, int, int]]:
+    """(opcode, body start, body end) of each complete record in buf[start:end]."""
+    pos = start
+    while pos + 9 <= end:
+        op, length = _HEAD.unpack_from(buf, pos)
+        body = pos + 9
+        if body + length > end:
+            return
+        yield op, body, body + length
+        pos = body + length
+
+
+class _StopWalk(Exception):
+    """The caller's time limit was passed: the rest of the file is not needed."""
+
+
+class _Walker:
+    def __init__(self, out: ScannedRecording, patterns: list[str], until_s: float | None = None) -> None:
+        self.out = out
+        self.until_ns = None if until_s is None else int(until_s * 1e9)
+        self.patterns = patterns
+        self.schema_names: dict[int, str] = {}
+        self.channels: dict[int, tuple[str, str, TopicCount, bool]] = {}
+        self.first = True
+        self._zstd = zstandard.ZstdDecompressor()
+
+    def walk(self, buf, start: int, end: int, top: bool) -> None:
+        out = self.out
+        channels = self.channels
+        for op, a, b in _records(buf, start, end):
+            if op == OP_MESSAGE:
+                channel_id, seq, log_ns, pub_ns = _MSG.unpack_from(buf, a)
+                entry = channels.get(channel_id)
+                if entry is None:
+                    continue
+                topic, encoding, counted, kept = entry
+                if counted.count == 0:
+                    counted.first_ns = log_ns
+                counted.count += 1
+                counted.last_ns = log_ns
+                counted.bytes += b - a - _MSG.size
+                if self.first:
+                    out.start_ns = out.end_ns = log_ns
+                    self.first = False
+                else:
+                    if log_ns < out.start_ns:
+                        out.start_ns = log_ns
+                    if log_ns > out.end_ns:
+                        out.end_ns = log_ns
+                    if self.until_ns is not None and log_ns > out.start_ns + self.until_ns:
+                        raise _StopWalk
+                if kept:
+                    out.messages.append(RecordedMessage(topic, bytes(buf[a + _MSG.size:b]), log_ns, pub_ns, seq,
+                                                        encoding, counted.schema_name))
+            elif op == OP_CHUNK and top:
+                self._chunk(buf, a, b)
+            elif op == OP_CHANNEL:
+                self._channel(buf, a)
+            elif op == OP_SCHEMA:
+                (schema_id,) = _U16.unpack_from(buf, a)
+                self.schema_names[schema_id], _ = _string(buf, a + 2)
+            elif op == OP_METADATA:
+                name, pos = _string(buf, a)
+                out.metadata[name], _ = _string_map(buf, pos)
+            elif op in (OP_DATA_END, OP_FOOTER) and top:
+                return
+
+    def _chunk(self, buf, a: int, b: int) -> None:
+        _, _, size, _ = _CHUNK.unpack_from(buf, a)
+        compression, pos = _string(buf, a + _CHUNK.size)
+        (length,) = _U64.unpack_from(buf, pos)
+        data = buf[pos + 8:pos + 8 + length]
+        if pos + 8 + length > b:
+            return
+        if compression == "zstd":
+            try:
+                records = self._zstd.decompress(data, max_output_size=size)
+            except zstandard.ZstdError:
+                return  # a damaged chunk: its messages are lost, the rest still reads
+        elif compression == "":
+            records = data
+        elif compression == "lz4":
+            import lz4.frame
+
+            records = lz4.frame.decompress(bytes(data))
+        else:
+            raise RecordingError(f"{self.out.path}: chunk compression '{compression}' is not supported")
+        self.walk(records, 0, len(records), top=False)
+
+    def _channel(self, buf, a: int) -> None:
+        channel_id, schema_id = struct.unpack_from("<HH", buf, a)
+        if channel_id in self.channels:
+            return
+        topic, pos = _string(buf, a + 4)
+        encoding, pos = _string(buf, pos)
+        counted = self.out.topics.setdefault(topic, TopicCount(topic, self.schema_names.get(schema_id, ""), encoding))
+        kept = any(fnmatch.fnmatchcase(topic, p) for p in self.patterns)
+        self.channels[channel_id] = (topic, encoding, counted, kept)
+
+
+def scan(path: str | Path, keep: Iterable[str] = (), until_s: float | None = None) -> ScannedRecording:
+    """Read ``path`` once (finished or cut off), keeping messages of topics matching ``keep``.
+
+    ``until_s`` stops reading at the first message later than that many seconds after the first one
+    (counts and duration then cover only what was read).
+    """
     path = Path(path)
     if not path.exists():
         raise RecordingError(f"{path}: no such recording")
-    patterns = list(keep)
     out = ScannedRecording(path)
-    schemas: dict[int, Schema] = {}
-    channels: dict[int, tuple[Channel, TopicCount, bool]] = {}
-    first = True
-    for record in iter_records(path):
-        if isinstance(record, McapMessage):
-            entry = channels.get(record.channel_id)
-            if entry is None:
-                continue
-            ch, counted, kept = entry
-            t = record.log_time
-            if counted.count == 0:
-                counted.first_ns = t
-            counted.count += 1
-            counted.last_ns = t
-            counted.bytes += len(record.data)
-            if first:
-                out.start_ns = out.end_ns = t
-                first = False
-            else:
-                out.start_ns = min(out.start_ns, t)
-                out.end_ns = max(out.end_ns, t)
-            if kept:
-                out.messages.append(RecordedMessage(ch.topic, record.data, t, record.publish_time,
-                                                    record.sequence, ch.message_encoding,
-                                                    counted.schema_name))
-        elif isinstance(record, Schema):
-            schemas[record.id] = record
-        elif isinstance(record, Channel) and record.id not in channels:
-            schema = schemas.get(record.schema_id)
-            counted = out.topics.setdefault(record.topic, TopicCount(
-                record.topic, schema.name if schema else "", record.message_encoding))
-            kept = any(fnmatch.fnmatchcase(record.topic, p) for p in patterns)
-            channels[record.id] = (record, counted, kept)
-        elif isinstance(record, Metadata):
-            out.metadata[record.name] = dict(record.metadata)
-    if first and not out.topics:
-        raise RecordingError(f"{path}: not an MCAP recording with messages (empty or damaged at the start)")
+    with open(path, "rb") as f:
+        size = path.stat().st_size
+        if size < len(MAGIC) or f.read(len(MAGIC)) != MAGIC:
+            raise RecordingError(f"{path}: not an MCAP recording (no MCAP magic at the start)")
+        # Closed by the garbage collector: slices handed out during the walk may still view it.
+        buf = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+    try:
+        _Walker(out, list(keep), until_s).walk(memoryview(buf), len(MAGIC), size, top=True)
+    except _StopWalk:
+        pass
     return out

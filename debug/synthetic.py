@@ -221,7 +221,11 @@ def _camera_frame(size: tuple[int, int], index: int, stamp_ns: int, covered: boo
     msg.intrinsics.width, msg.intrinsics.height = width, height
     msg.intrinsics.fx = msg.intrinsics.fy = 387.045 * width / 640.0
     msg.intrinsics.cx, msg.intrinsics.cy = width / 2.0, height / 2.0
-    level = 10 if covered else 128
-    msg.colour_rgb8 = rng.integers(level, level + 40, (height, width, 3), dtype=np.uint8).tobytes()
-    msg.depth_u16 = np.full((height, width), 0 if covered else 2000, dtype="<u2").tobytes()
+    # Smooth shading with a little noise: about as compressible as a real room's frames.
+    shade = (np.arange(width)[None, :] + np.arange(height)[:, None] + 3 * index) % 200
+    noise = rng.integers(0, 6, (height, width), dtype=np.int64)
+    grey = np.zeros((height, width), np.uint8) + 10 if covered else (30 + shade + noise).astype(np.uint8)
+    msg.colour_rgb8 = np.repeat(grey[:, :, None], 3, axis=2).tobytes()
+    depth = np.zeros((height, width), "<u2") if covered else (1500 + 4 * shade).astype("<u2")
+    msg.depth_u16 = depth.tobytes()
     return msg
