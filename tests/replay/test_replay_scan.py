@@ -1,0 +1,40 @@
+"""The selective recording scan reads what the mcap package reads, finished or cut off."""
+
+from __future__ import annotations
+
+from bus.recording import read_messages
+from debug.scan import scan
+
+
+def as_tuples(messages):
+    return [(r.topic, r.seq, r.log_time_ns, r.publish_time_ns, r.data, r.schema_name) for r in messages]
+
+
+def test_scan_keeps_the_same_messages_as_the_mcap_reader(mission_recording):
+    rec = scan(mission_recording, ["executive/*", "slam/*"])
+    expected = list(read_messages(mission_recording, ["executive/*", "slam/*"]))
+    assert as_tuples(rec.messages) == as_tuples(expected)
+    everything = list(read_messages(mission_recording))
+    counts = {}
+    for r in everything:
+        counts[r.topic] = counts.get(r.topic, 0) + 1
+    assert {t: c.count for t, c in rec.topics.items()} == counts
+    assert rec.sk8o_metadata["mission"].endswith("reach_goal.yaml")
+    assert (rec.start_ns, rec.end_ns) == (everything[0].log_time_ns, everything[-1].log_time_ns)
+
+
+def test_scan_of_a_file_cut_anywhere_returns_a_prefix_of_the_messages(mission_recording, tmp_path):
+    data = mission_recording.read_bytes()
+    full = as_tuples(scan(mission_recording, ["*"]).messages)
+    for fraction in (0.13, 0.5, 0.77):  # the data section (the summary section after it holds no messages)
+        cut = tmp_path / f"cut_{fraction}.mcap"
+        cut.write_bytes(data[: int(len(data) * fraction)])
+        got = as_tuples(scan(cut, ["*"]).messages)
+        assert got == full[: len(got)]
+        assert len(got) < len(full)
+
+
+def test_scan_until_stops_after_the_asked_time(mission_recording):
+    rec = scan(mission_recording, ["executive/tree"], until_s=5.0)
+    assert rec.messages and all(rec.rel_s(r.log_time_ns) <= 5.0 for r in rec.messages)
+    assert rec.duration_s < 5.2
