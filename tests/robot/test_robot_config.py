@@ -10,7 +10,7 @@ import pytest
 
 from robot.config import RobotConfigError, load_robot_config, parse_robot_config
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "deploy" / "robot.example.yaml"
+EXAMPLE = Path(__file__).resolve().parents[2] / "deploy" / "robot.yaml"
 
 
 def parse(text: str, **kw):
