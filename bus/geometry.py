@@ -164,3 +164,18 @@ def pose2d_from_camera(T_map_camera: np.ndarray) -> tuple[float, float, float]:
     forward = T_map_camera[:3, :3] @ np.array([0.0, 0.0, 1.0])
     yaw = math.atan2(forward[1], forward[0])
     return float(T_map_camera[0, 3]), float(T_map_camera[1, 3]), yaw
+
+
+def fill_transform(msg, T: np.ndarray) -> None:
+    """Write a 4x4 transform into a bus `Transform` message (translation + unit quaternion)."""
+    msg.translation.x, msg.translation.y, msg.translation.z = (float(v) for v in T[:3, 3])
+    msg.rotation.x, msg.rotation.y, msg.rotation.z, msg.rotation.w = quaternion_from_rotation(T[:3, :3])
+
+
+def transform_from_msg(msg) -> np.ndarray:
+    """4x4 transform of a bus `Transform` message; ValueError when it carries no rotation."""
+    r = msg.rotation
+    if r.x == r.y == r.z == r.w == 0.0:
+        raise ValueError("transform message has no rotation")
+    t = msg.translation
+    return make_transform(rotation_from_quaternion(r.x, r.y, r.z, r.w), (t.x, t.y, t.z))

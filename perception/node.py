@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bus.camera import RgbdFrame
-from bus.geometry import make_transform, quaternion_from_rotation, rotation_from_quaternion
+from bus.geometry import quaternion_from_rotation, transform_from_msg
 from bus.gridmap import UNKNOWN, classify, grid_to_msg
 from perception.floor import FloorAverager, FloorConfig, FloorEstimate, FloorNotFoundError
 from perception.mapping import Mapper, MapperConfig
@@ -165,13 +165,7 @@ class PerceptionCore:
                 "mapping_enabled": self.mapping_enabled, "pause_reason": self.pause_reason}
 
 
-def T_from_msg(transform) -> np.ndarray:
-    """4x4 transform of a bus Transform message."""
-    r = transform.rotation
-    if r.x == r.y == r.z == r.w == 0.0:
-        raise ValueError("pose message has no rotation")
-    t = transform.translation
-    return make_transform(rotation_from_quaternion(r.x, r.y, r.z, r.w), (t.x, t.y, t.z))
+T_from_msg = transform_from_msg  # 4x4 transform of a bus Transform message
 
 
 def pose_from_msg(topic_name: str, msg) -> np.ndarray:

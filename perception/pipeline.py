@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bus.camera import RgbdFrame
-from bus.geometry import R_BODY_OPTICAL, quaternion_from_rotation, ypr_from_rotation
+from bus.geometry import R_BODY_OPTICAL, fill_transform, ypr_from_rotation
 from bus_schemas import sk8o_msgs_pb2 as m
 from perception.node import PerceptionConfig, PerceptionCore
 from perception.slam import RateEstimator, SlamCore, TrackingState
@@ -34,12 +34,6 @@ class FrameOutputs:
     tracking: m.TrackingStatus
     tracking_changed: bool
     floor: m.FloorPlane | None
-
-
-def fill_transform(msg: m.Transform, T: np.ndarray) -> None:
-    msg.translation.x, msg.translation.y, msg.translation.z = (float(v) for v in T[:3, 3])
-    q = quaternion_from_rotation(T[:3, :3])
-    msg.rotation.x, msg.rotation.y, msg.rotation.z, msg.rotation.w = q
 
 
 def pose_message(T_map_camera: np.ndarray, stamp_ns: int, rates, source: str) -> m.SlamPose:

@@ -23,7 +23,7 @@ import numpy as np
 
 from bus.camera import D455_640x480, Intrinsics, RgbdFrame, frame_to_msg
 from bus.clock import Clock, SimClock, WallClock, nanoseconds
-from bus.geometry import invert_transform, pose2d_from_camera, quaternion_from_rotation
+from bus.geometry import fill_transform, invert_transform, pose2d_from_camera
 from bus.node import Bus, Node, Received
 from sim.collision import footprint_collides, min_clearance_m
 from sim.dynamics import RobotState, Sk8oDynamics
@@ -138,12 +138,6 @@ class SimCore:
 # --- bus messages -----------------------------------------------------------------------------
 
 
-def _fill_transform(msg, T: np.ndarray) -> None:
-    msg.translation.x, msg.translation.y, msg.translation.z = (float(v) for v in T[:3, 3])
-    qx, qy, qz, qw = quaternion_from_rotation(T[:3, :3])
-    msg.rotation.x, msg.rotation.y, msg.rotation.z, msg.rotation.w = qx, qy, qz, qw
-
-
 def truth_to_msg(truth: Truth):
     """sk8o.SimTruth of one step."""
     from bus_schemas import sk8o_msgs_pb2 as m
@@ -154,8 +148,8 @@ def truth_to_msg(truth: Truth):
     msg.step = truth.step
     msg.robot_world.x_m, msg.robot_world.y_m, msg.robot_world.yaw_rad = truth.robot_world
     msg.robot_map.x_m, msg.robot_map.y_m, msg.robot_map.yaw_rad = truth.robot_map
-    _fill_transform(msg.t_world_camera, truth.T_world_camera)
-    _fill_transform(msg.t_map_camera, truth.T_map_camera)
+    fill_transform(msg.t_world_camera, truth.T_world_camera)
+    fill_transform(msg.t_map_camera, truth.T_map_camera)
     s = truth.state
     msg.speed_mps, msg.yaw_rate_rps = s.speed_mps, s.yaw_rate_rps
     msg.pitch_rad, msg.pitch_rate_rps, msg.roll_rad = s.pitch_rad, s.pitch_rate_rps, s.roll_rad

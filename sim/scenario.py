@@ -27,7 +27,7 @@ from executive.mission import load_mission
 from executive.node import ExecutivePublisher
 from executive.runtime import Executive
 from perception.node import PerceptionConfig
-from perception.pipeline import PerceptionPipeline, fill_transform
+from perception.pipeline import PerceptionPipeline
 from robot.arbiter import Arbiter
 from sim.node import SimCore, truth_to_msg
 from sim.world import load_world
