@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from bus.clock import Clock
-from bus.node import Bus, Node, install_signal_handlers
+from bus.node import Bus, BusOpenError, Node, install_signal_handlers
 from bus.recording import McapRecordingWriter
 from robot.arbiter import ArbiterNode
 from robot.bridge import BridgeError, LcmBridge
@@ -52,18 +52,22 @@ class RobotStack:
 
 def start_robot(config: RobotConfig, clock: Clock | None = None, bus: Bus | None = None) -> RobotStack:
     """Start the nodes; raises :class:`RobotLaunchError` (having closed what started) on failure."""
-    stack = RobotStack(bus or Bus(config.bus))
+    try:
+        stack = RobotStack(bus or Bus(config.bus))
+    except BusOpenError as exc:
+        raise RobotLaunchError(f"{config.source}: cannot start the robot side: {exc}") from exc
     try:
         if config.lcm_record is not None:
             stack.recorder = McapRecordingWriter(config.lcm_record, metadata={"robot": config.robot})
+        # The camera first: without it nothing else is started (and nothing has to be undone).
+        if config.camera is not None:
+            stack.nodes.append(RealSenseNode(stack.bus, clock, settings=config.camera))
         stack.nodes.append(LcmBridge(stack.bus, clock, lcm_url=config.lcm_url, scale=config.scale,
                                      joystick=config.joystick, channels=config.channels,
                                      silence_s=config.silence_s, rate_hz=config.bridge_rate_hz,
                                      watch=config.watch, record=stack.recorder))
         stack.nodes.append(ArbiterNode(stack.bus, clock, limits=config.limits, watchdog_s=config.watchdog_s,
                                        manual_hold_s=config.manual_hold_s, rate_hz=config.arbiter_rate_hz))
-        if config.camera is not None:
-            stack.nodes.append(RealSenseNode(stack.bus, clock, settings=config.camera))
     except (RealSenseError, BridgeError) as exc:
         stack.close()
         raise RobotLaunchError(f"{config.source}: cannot start the robot side: {exc}") from exc
