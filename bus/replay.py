@@ -18,6 +18,7 @@ from typing import Sequence
 
 import zenoh
 
+from bus.clock import ReplayClock
 from bus.node import Node, Publisher, encoding_for
 from bus.recording import RecordedMessage, RecordingError, read_messages
 from bus_schemas import sk8o_msgs_pb2 as m
@@ -187,8 +188,15 @@ class Replayer:
         self.stats.wall_s = time.monotonic() - started
         return self.stats
 
+    def _recording_start_ns(self) -> int | None:
+        """Log time of the recording's first message: offsets count from it, whatever the filters
+        (the same time base as `sk8o inspect`)."""
+        for r in read_messages(self.path):
+            return r.log_time_ns
+        return None
+
     def _play_once(self) -> int:
-        first_ns: int | None = None
+        first_ns = self._recording_start_ns()
         played = 0
         offset_ns = int(self.options.start_offset_s * 1e9)
         duration_ns = None if self.options.duration_s is None else int(self.options.duration_s * 1e9)
@@ -253,4 +261,13 @@ class Replayer:
         self._publishers.clear()
 
 
-__all__ = ["Replayer", "ReplayOptions", "ReplayStats", "ReplayError"]
+def follow_clock(node: Node, clock: ReplayClock) -> None:
+    """Keep ``clock`` on the replayed time: every `clock` message sets it (jumps back on loop or seek)."""
+
+    def on_tick(received) -> None:
+        clock.set_ns(received.msg.now.ToNanoseconds())
+
+    node.subscribe(CLOCK_TOPIC, on_tick)
+
+
+__all__ = ["Replayer", "ReplayOptions", "ReplayStats", "ReplayError", "follow_clock"]

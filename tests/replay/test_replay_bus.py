@@ -121,3 +121,46 @@ def test_replay_rejects_a_non_positive_rate(bus, mission_recording):
         raise AssertionError("rate 0 accepted")
     finally:
         node.close()
+
+
+def test_node_on_replayed_time_follows_the_recorded_clock(bus_pair, mission_recording):
+    from bus.clock import ReplayClock
+    from bus.replay import follow_clock
+
+    listener, talker = bus_pair
+    clock = ReplayClock()
+    follower = Node("executive", listener, clock=clock)
+    follow_clock(follower, clock)
+    reached = threading.Event()
+    node = Node("replay", talker)
+    replayer = Replayer(node, mission_recording, ReplayOptions(rate=20.0, start_offset_s=2.0, duration_s=2.0,
+                                                               topics=["cmd/auto"]))
+    stats = replayer.run()
+    # The follower's timers run on the replayed clock: a deadline at the last replayed instant is met.
+    give_up = threading.Timer(10.0, reached.set)
+    give_up.start()
+    assert clock.wait_until(stats.last_log_time_ns, reached)
+    give_up.cancel()
+    assert clock.now_ns() == stats.last_log_time_ns
+    replayer.close()
+    node.close()
+    follower.close()
+
+
+def test_replay_loops_until_stopped(bus_pair, mission_recording):
+    listener, talker = bus_pair
+    collected = Collected(listener)
+    node = Node("replay", talker)
+    replayer = Replayer(node, mission_recording, ReplayOptions(rate=50.0, loop=True, duration_s=1.0,
+                                                               topics=["executive/tree"]))
+    runner = threading.Thread(target=replayer.run, daemon=True)
+    runner.start()
+    per_pass = sum(1 for r in recorded(mission_recording, 0.0, 1.0) if r.topic == "executive/tree")
+    assert collected.wait_for(2 * per_pass + 1)
+    replayer.stop()
+    runner.join(5.0)
+    seqs = [it[1] for it in collected.without_clock()]
+    assert seqs[:per_pass] == seqs[per_pass:2 * per_pass]  # the second pass starts again at the start
+    assert replayer.stats.loops >= 2
+    replayer.close()
+    node.close()
