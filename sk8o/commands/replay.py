@@ -92,6 +92,7 @@ def run(args: argparse.Namespace) -> int:
         node.stop_event.set()
         node.close()
     skipped = f", skipped non-bus channels {sorted(stats.skipped_channels)}" if stats.skipped_channels else ""
-    print(f"replayed {stats.published} messages on {len(stats.per_topic)} topics in {stats.wall_s:.1f} s "
+    n = len(stats.per_topic)
+    print(f"replayed {stats.published} messages on {n} topic{'s' if n != 1 else ''} in {stats.wall_s:.1f} s "
           f"({stats.loops} pass{'es' if stats.loops != 1 else ''}){skipped}")
     return 0
