@@ -21,7 +21,7 @@ from bus.geometry import invert_transform
 from perception.slam.features import (FrameFeatures, Matches, OrbExtractor, OrbParams,
                                       brute_force_match, guided_match)
 from perception.slam.keyframes import Keyframe, KeyframeDatabase
-from perception.slam.pnp import PnpResult, refine_pose, solve_pnp
+from perception.slam.pnp import PnpResult, solve_pnp
 from perception.slam.posegraph import Edge, optimise_pose_graph
 from perception.slam.types import (SlamInputError, TrackingState, TrackQuality, TrackResult,
                                    validate_frame)
@@ -40,7 +40,7 @@ class OrbTrackerConfig:
     ransac_iterations: int = 150
     search_radius_px: float = 15.0
     local_keyframes: int = 5
-    keyframe_translation_m: float = 0.15
+    keyframe_translation_m: float = 0.3
     keyframe_rotation_deg: float = 10.0
     keyframe_min_inliers: int = 200
     relocalisation_candidates: int = 4
@@ -56,8 +56,6 @@ class OrbTrackerConfig:
     # Frames are taken as rectified (the simulator renders an ideal pinhole); set True for a stream
     # whose pixels still carry the intrinsics' lens distortion.
     undistort: bool = False
-    depth_refinement: bool = False  # extra weighted reprojection + depth solve; costs ~10 ms a frame
-    depth_baseline_m: float = 0.095  # D455 stereo baseline: weighs depth like ORB-SLAM2's virtual stereo
 
     @classmethod
     def from_mapping(cls, values: dict) -> "OrbTrackerConfig":
@@ -96,7 +94,6 @@ class OrbTracker:
         scale = intrinsics.width / 640.0
         self._reproj_px = config.reprojection_px * max(scale, 0.5)
         self._radius_px = config.search_radius_px * max(scale, 0.5)
-        self._baseline_fx = config.depth_baseline_m * intrinsics.fx
         self.reset()
 
     # ---------------------------------------------------------------- public
@@ -306,7 +303,6 @@ class OrbTracker:
             m = guided_match(uv, descriptors, features, radius)
             result = solve_pnp(points[m.query], features.uv_px[m.train], self._K, self._dist,
                                self._reproj_px, self.config.ransac_iterations, guess_T_map_camera=predicted)
-            result = self._refine(result, points[m.query], features, m.train)
             if result is not None and (best[0] is None or result.inlier_count > best[0].inlier_count):
                 best = (result, m.count)
             if result is not None and result.inlier_count >= self.config.keyframe_min_inliers:
@@ -318,18 +314,7 @@ class OrbTracker:
         points = kf.points_map_m()[m.query]
         result = solve_pnp(points, features.uv_px[m.train], self._K, self._dist,
                            self._reproj_px, self.config.ransac_iterations)
-        return self._refine(result, points, features, m.train), m.count
-
-    def _refine(self, result: PnpResult | None, points_map: np.ndarray, features: FrameFeatures,
-                train: np.ndarray) -> PnpResult | None:
-        """Polish a RANSAC pose with octave weights and the frame's own depth, re-counting inliers."""
-        if result is None or not self.config.depth_refinement:
-            return result
-        depth = np.where(features.has_depth[train], features.points_camera_m[train, 2], np.nan)
-        T, inlier = refine_pose(points_map, features.uv_undistorted_px[train], features.octave[train],
-                                depth, result.T_map_camera, self._K, self.config.orb.scale_factor,
-                                self._baseline_fx)
-        return PnpResult(T, np.flatnonzero(inlier))
+        return result, m.count
 
     def _project(self, p_cam: np.ndarray) -> np.ndarray:
         if np.any(self._dist != 0.0):
