@@ -128,11 +128,31 @@ def _mission_source(meta: dict[str, str], mission: str | None, overrides: Sequen
     if not recorded:
         raise RerunError("the recording does not name its mission file (metadata 'sk8o'/'mission'); "
                          "give one with --mission")
+    return recorded, [*recorded_overrides(meta.get("overrides", "")), *overrides]
+
+
+def recorded_overrides(text: str) -> list[str]:
+    """The --set values a recording's metadata names: a JSON list, or the texts joined by spaces.
+
+    Joined texts are split at spaces and re-joined where a piece holds no '=' (a YAML value with
+    spaces, such as goal={x: 1.0, y: 5.5}).
+    """
+    text = text.strip()
+    if not text:
+        return []
     try:
-        recorded_sets = list(json.loads(meta.get("overrides", "[]")))
+        value = json.loads(text)
     except ValueError:
-        recorded_sets = []
-    return recorded, [*recorded_sets, *overrides]
+        value = None
+    if isinstance(value, list):
+        return [str(v) for v in value]
+    sets: list[str] = []
+    for piece in text.split(" "):
+        if "=" in piece or not sets:
+            sets.append(piece)
+        else:
+            sets[-1] += " " + piece
+    return sets
 
 
 def rerun_recording(path: str | Path, mission: str | None = None, overrides: Sequence[str] = (),

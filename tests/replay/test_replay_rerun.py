@@ -48,3 +48,13 @@ def test_rerun_with_an_edited_mission_file_diverges_where_its_change_acts(missio
     assert report.first is not None
     assert any("follow_carrot" in d.what or "goal_reached" in d.what for d in report.first.differences)
     assert report.first.tick > 25  # identical until the robot nears the goal
+
+
+def test_recorded_overrides_read_as_json_or_as_space_joined_texts():
+    from debug.rerun import recorded_overrides
+
+    assert recorded_overrides('["goal={x: 1.0, y: 5.5}", "max_speed_mps=0.2"]') == [
+        "goal={x: 1.0, y: 5.5}", "max_speed_mps=0.2"]
+    assert recorded_overrides("goal={x: 1.0, y: 5.5} max_speed_mps=0.2") == [
+        "goal={x: 1.0, y: 5.5}", "max_speed_mps=0.2"]
+    assert recorded_overrides("") == []
