@@ -176,11 +176,12 @@ class RealSenseSource:
                 raise CameraLostError(f"no frameset with both depth and colour for {self.settings.timeout_s:.1f} s")
         aligned = self._align.process(frameset)
         depth, colour = aligned.get_depth_frame(), aligned.get_color_frame()
-        colour_rgb = np.asanyarray(colour.get_data())
+        # Copies: no numpy array may keep a librealsense frame (and its pool) alive past read().
+        colour_rgb = np.array(colour.get_data(), dtype=np.uint8, copy=True)
         if colour.get_profile().format() == self._rs.format.bgr8:
-            colour_rgb = colour_rgb[..., ::-1]
-        frame = RgbdFrame(colour=np.ascontiguousarray(colour_rgb, dtype=np.uint8),
-                          depth_mm=depth_to_mm(np.asanyarray(depth.get_data()), self.depth_scale_m),
+            colour_rgb = np.ascontiguousarray(colour_rgb[..., ::-1])
+        depth_raw = np.array(depth.get_data(), dtype=np.uint16, copy=True)
+        frame = RgbdFrame(colour=colour_rgb, depth_mm=depth_to_mm(depth_raw, self.depth_scale_m),
                           intrinsics=self.intrinsics, stamp_ns=self.clock.now_ns(), frame_index=self.count,
                           meta={"device_frame": int(colour.get_frame_number()),
                                 "device_time_ms": float(colour.get_timestamp())})

@@ -36,7 +36,7 @@ def test_realsense_without_a_camera_exits_2_with_the_reason(capsys):
 def test_realsense_write_sim_makes_a_recording_the_source_plays(tmp_path):
     out = tmp_path / "lab.db3"
     proc = subprocess.run([sys.executable, "-m", "sk8o.cli", "realsense", "--write-sim", str(out), "--width", "96",
-                           "--height", "72", "--frames", "3"], env=python_env(), capture_output=True, text=True,
+                           "--height", "72", "--frames", "6"], env=python_env(), capture_output=True, text=True,
                           timeout=120)
     assert proc.returncode == 0, proc.stderr
     from robot.realsense import RealSenseSettings, RealSenseSource

@@ -60,7 +60,7 @@ def test_recording_plays_back_with_the_recorded_intrinsics_and_depth_scale(recor
 
 def test_depth_in_other_units_arrives_in_millimetres(tmp_path, sim_frames):
     path = tmp_path / "coarse.db3"
-    write_recording(path, sim_frames[:3], depth_scale_m=0.002)
+    write_recording(path, sim_frames, depth_scale_m=0.002)
     settings = RealSenseSettings(recording=path, realtime=True, timeout_s=0.3)
     with RealSenseSource(settings) as source:
         frame = next(source.frames())
