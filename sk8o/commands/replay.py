@@ -70,6 +70,9 @@ def run(args: argparse.Namespace) -> int:
                             duration_s=args.duration, topics=args.topics, exclude=args.exclude,
                             start_paused=args.start_paused,
                             wait_for_subscribers_s=None if args.no_wait else args.wait)
+    if not args.file.exists():  # before opening a session: nothing to replay
+        print(f"sk8o replay: {args.file}: no such recording", file=sys.stderr)
+        return 2
     node = Node("replay", Bus(bus_config_from_args(args)), clock=ReplayClock())
     done = threading.Event()
     keys: threading.Thread | None = None

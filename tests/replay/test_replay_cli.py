@@ -27,8 +27,8 @@ def test_sk8o_replay_delivers_the_selected_topic_and_interval(bus, mission_recor
     assert [(t, seq) for t, seq, _, _ in collected.without_clock()] == expected
 
 
-def test_sk8o_replay_of_a_missing_file_says_so(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "sk8o.cli", "replay", str(tmp_path / "none.mcap"), "--no-wait",
-                           "--no-scouting", "--listen", "tcp/127.0.0.1:0"],
-                          env=python_env(), capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 2 and "no such recording" in proc.stderr
+def test_sk8o_replay_of_a_missing_file_says_so(tmp_path, capsys):
+    from sk8o.cli import main as sk8o
+
+    assert sk8o(["replay", str(tmp_path / "none.mcap"), "--no-wait"]) == 2
+    assert "no such recording" in capsys.readouterr().err
