@@ -69,7 +69,8 @@ class _View:
 def _region(log_odds: np.ndarray | None, geometry: GridGeometry | None, points: np.ndarray,
             margin_m: float = 0.5) -> tuple[float, float, float, float]:
     """Extent (x0, y0, x1, y1) covering the known cells and every plotted point."""
-    xs, ys = [points[:, 0]] if len(points) else [], [points[:, 1]] if len(points) else []
+    xs = [points[:, 0]] if len(points) else []
+    ys = [points[:, 1]] if len(points) else []
     if log_odds is not None and geometry is not None:
         known = classify(log_odds) != 1
         if known.any():
@@ -112,102 +113,180 @@ def _pose_at(times_ns: np.ndarray, xy: np.ndarray, t_ns: int) -> np.ndarray | No
     return xy[i]
 
 
-def render_run(rec: ScannedRecording, max_side_px: int = 1400, px_per_m: float | None = None
-               ) -> tuple[np.ndarray, PlotSummary]:
-    """The run's picture as a BGR image, and what it shows."""
-    grid = None
-    paths: list[m.PlannedPath] = []
-    slam_t, slam_xy, truth_xy = [], [], []
+@dataclass
+class _Run:
+    """Everything drawn, with log times so a video can show it up to any instant."""
+
+    grids: list[tuple[int, object]]  # (log time, RecordedMessage), decoded when drawn
+    paths: list[tuple[int, np.ndarray]]
+    slam_t: np.ndarray
+    slam_xy: np.ndarray
+    truth_t: np.ndarray
+    truth_xy: np.ndarray
+    pauses_ns: list[int]
+    losses_ns: list[int]
+    goal: tuple[float, float] | None
+
+
+def _collect(rec: ScannedRecording) -> _Run:
+    grids, paths, slam_t, slam_xy, truth_t, truth_xy = [], [], [], [], [], []
     pauses_ns: list[int] = []
     losses_ns: list[int] = []
     goal = None
     last_tracking = None
     for r in rec.messages:
+        t = r.log_time_ns
         if r.topic == "map/grid":
-            grid = r  # decoded once, the newest
+            grids.append((t, r))
         elif r.topic == "plan/path":
             p = r.decode()
             if p.ok and len(p.points):
-                paths.append(p)
+                paths.append((t, np.array([(q.x, q.y) for q in p.points], dtype=float)))
             goal = (p.goal.x, p.goal.y)
         elif r.topic == "slam/pose":
             p = r.decode()
-            slam_t.append(r.log_time_ns)
+            slam_t.append(t)
             slam_xy.append((p.robot.x_m, p.robot.y_m))
         elif r.topic == "sim/truth":
-            t = r.decode()
-            truth_xy.append((t.robot_map.x_m, t.robot_map.y_m))
+            tr = r.decode()
+            truth_t.append(t)
+            truth_xy.append((tr.robot_map.x_m, tr.robot_map.y_m))
         elif r.topic == "slam/tracking":
             state = r.decode().state
             if state == m.TrackingStatus.LOST and last_tracking != m.TrackingStatus.LOST:
-                losses_ns.append(r.log_time_ns)
+                losses_ns.append(t)
             last_tracking = state
         elif r.topic == "perception/control":
             if r.decode().action == m.PerceptionControl.PAUSE_MAPPING:
-                pauses_ns.append(r.log_time_ns)
+                pauses_ns.append(t)
         elif r.topic == "executive/status":
             st = r.decode()
             if st.HasField("goal"):
                 goal = (st.goal.x, st.goal.y)
-    log_odds = geometry = None
-    if grid is not None:
-        log_odds, geometry = msg_to_grid(grid.decode())
-    slam = np.array(slam_xy, dtype=float).reshape(-1, 2)
-    truth = np.array(truth_xy, dtype=float).reshape(-1, 2)
-    pts = [slam, truth] + [np.array([(q.x, q.y) for q in p.points]) for p in paths]
-    if goal is not None:
-        pts.append(np.array([goal]))
-    x0, y0, x1, y1 = _region(log_odds, geometry, np.concatenate(pts) if pts else np.zeros((0, 2)))
+    return _Run(grids, paths, np.array(slam_t, dtype=np.int64), np.array(slam_xy, dtype=float).reshape(-1, 2),
+                np.array(truth_t, dtype=np.int64), np.array(truth_xy, dtype=float).reshape(-1, 2),
+                pauses_ns, losses_ns, goal)
+
+
+def _grid_at(run: _Run, until_ns: int | None):
+    chosen = None
+    for t, r in run.grids:
+        if until_ns is not None and t > until_ns:
+            break
+        chosen = r
+    return None if chosen is None else msg_to_grid(chosen.decode())
+
+
+def _view_for(run: _Run, max_side_px: int, px_per_m: float | None) -> tuple[_View, int, int]:
+    log_odds, geometry = _grid_at(run, None) or (None, None)
+    pts = [run.slam_xy, run.truth_xy] + [p for _, p in run.paths]
+    if run.goal is not None:
+        pts.append(np.array([run.goal]))
+    x0, y0, x1, y1 = _region(log_odds, geometry, np.concatenate(pts))
     scale = px_per_m or min(120.0, max_side_px / max(x1 - x0, y1 - y0))
-    view = _View(x0, y1, scale)
-    width, height = int(math.ceil((x1 - x0) * scale)), int(math.ceil((y1 - y0) * scale))
-    if log_odds is not None and geometry is not None:
-        img = _grid_image(log_odds, geometry, view, (width, height))
-    else:
-        img = np.full((height, width, 3), UNKNOWN_BGR, dtype=np.uint8)
+    return _View(x0, y1, scale), int(math.ceil((x1 - x0) * scale)), int(math.ceil((y1 - y0) * scale))
+
+
+def _background(run: _Run, view: _View, size: tuple[int, int], until_ns: int | None) -> np.ndarray:
+    grid = _grid_at(run, until_ns)
+    if grid is None:
+        return np.full((size[1], size[0], 3), UNKNOWN_BGR, dtype=np.uint8)
+    return _grid_image(grid[0], grid[1], view, size)
+
+
+def _overlay(img: np.ndarray, run: _Run, view: _View, until_ns: int | None) -> int:
+    """Draw paths, trajectories and markers up to ``until_ns`` (None: all); returns paths drawn."""
+    scale = view.px_per_m
     thick = max(1, int(round(scale / 40)))
+    marker = 5 * thick + 4
+    paths = [p for t, p in run.paths if until_ns is None or t <= until_ns]
+    slam_n = len(run.slam_t) if until_ns is None else int(np.searchsorted(run.slam_t, until_ns, side="right"))
+    truth_n = len(run.truth_t) if until_ns is None else int(np.searchsorted(run.truth_t, until_ns, side="right"))
+    slam, truth = run.slam_xy[:slam_n], run.truth_xy[:truth_n]
     for i, p in enumerate(paths):
         f = (i + 1) / len(paths)
         colour = tuple(int(v) for v in PATH_OLD_BGR * (1 - f) + PATH_NEW_BGR * f)
-        line = view.px([q.x for q in p.points], [q.y for q in p.points])
-        cv2.polylines(img, [line], False, colour, thick + (1 if i == len(paths) - 1 else 0), cv2.LINE_AA)
+        cv2.polylines(img, [view.px(p[:, 0], p[:, 1])], False, colour, thick + (1 if i == len(paths) - 1 else 0),
+                      cv2.LINE_AA)
     if len(truth) > 1:
         cv2.polylines(img, [view.px(truth[:, 0], truth[:, 1])], False, TRUTH_BGR, thick, cv2.LINE_AA)
     if len(slam) > 1:
         cv2.polylines(img, [view.px(slam[:, 0], slam[:, 1])], False, SLAM_BGR, thick, cv2.LINE_AA)
     if len(slam):
-        cv2.circle(img, tuple(view.px(*slam[0])), 3 * thick + 2, SLAM_BGR, -1, cv2.LINE_AA)
-    times = np.array(slam_t, dtype=np.int64)
-    marker = 5 * thick + 4
-    for t_ns in pauses_ns:
-        at = _pose_at(times, slam, t_ns)
-        if at is not None:
+        cv2.circle(img, tuple(int(v) for v in view.px(*slam[0])), 3 * thick + 2, SLAM_BGR, -1, cv2.LINE_AA)
+    for t_ns in run.pauses_ns:
+        at = _pose_at(run.slam_t, run.slam_xy, t_ns)
+        if at is not None and (until_ns is None or t_ns <= until_ns):
             c = view.px(*at)
             tri = np.array([c + (0, -marker), c + (-marker, marker), c + (marker, marker)], dtype=np.int32)
             cv2.polylines(img, [tri], True, PAUSE_BGR, thick + 1, cv2.LINE_AA)
-    for t_ns in losses_ns:
-        at = _pose_at(times, slam, t_ns)
-        if at is not None:
+    for t_ns in run.losses_ns:
+        at = _pose_at(run.slam_t, run.slam_xy, t_ns)
+        if at is not None and (until_ns is None or t_ns <= until_ns):
             cv2.drawMarker(img, tuple(int(v) for v in view.px(*at)), LOST_BGR, cv2.MARKER_TILTED_CROSS,
                            2 * marker, thick + 1, cv2.LINE_AA)
-    if goal is not None:
-        g = tuple(int(v) for v in view.px(*goal))
+    if run.goal is not None:
+        g = tuple(int(v) for v in view.px(*run.goal))
         cv2.circle(img, g, marker, GOAL_BGR, thick + 1, cv2.LINE_AA)
         cv2.drawMarker(img, g, GOAL_BGR, cv2.MARKER_CROSS, marker, thick, cv2.LINE_AA)
-    img = _decorate(img, scale, rec, len(paths))
-    summary = PlotSummary(Path(rec.path), img.shape[1], img.shape[0], scale, len(paths), len(slam), len(truth),
-                          len(pauses_ns), len(losses_ns))
+    return len(paths)
+
+
+def render_run(rec: ScannedRecording, max_side_px: int = 1400, px_per_m: float | None = None
+               ) -> tuple[np.ndarray, PlotSummary]:
+    """The run's picture as a BGR image, and what it shows."""
+    run = _collect(rec)
+    if not run.grids and not len(run.slam_xy) and not len(run.truth_xy):
+        raise NothingToPlotError("the recording has no grid and no poses to plot")
+    view, width, height = _view_for(run, max_side_px, px_per_m)
+    img = _background(run, view, (width, height), None)
+    n_paths = _overlay(img, run, view, None)
+    img = _decorate(img, view.px_per_m, rec, n_paths)
+    summary = PlotSummary(Path(rec.path), img.shape[1], img.shape[0], view.px_per_m, n_paths, len(run.slam_xy),
+                          len(run.truth_xy), len(run.pauses_ns), len(run.losses_ns))
     return img, summary
 
 
-def _decorate(img: np.ndarray, px_per_m: float, rec: ScannedRecording, n_paths: int) -> np.ndarray:
+def render_video(rec: ScannedRecording, out_mp4: str | Path, speed: float = 4.0, fps: float = 15.0,
+                 max_side_px: int = 900) -> int:
+    """The run drawn as it unfolded, ``speed`` times real time; returns the frames written."""
+    run = _collect(rec)
+    if not run.grids and not len(run.slam_xy) and not len(run.truth_xy):
+        raise NothingToPlotError("the recording has no grid and no poses to plot")
+    view, width, height = _view_for(run, max_side_px, None)
+    step_ns = int(speed / fps * 1e9)
+    frames = 0
+    writer = None
+    background, background_grid = None, -1
+    try:
+        for t_ns in range(rec.start_ns, rec.end_ns + step_ns, step_ns):
+            grids_seen = sum(1 for t, _ in run.grids if t <= t_ns)
+            if grids_seen != background_grid:
+                background, background_grid = _background(run, view, (width, height), t_ns), grids_seen
+            img = background.copy()
+            n_paths = _overlay(img, run, view, t_ns)
+            img = _decorate(img, view.px_per_m, rec, n_paths, f"t = {(t_ns - rec.start_ns) / 1e9:6.1f} s")
+            if writer is None:
+                writer = cv2.VideoWriter(str(out_mp4), cv2.VideoWriter_fourcc(*"mp4v"), fps,
+                                         (img.shape[1], img.shape[0]))
+                if not writer.isOpened():
+                    raise OSError(f"could not open {out_mp4} for writing (no mp4v encoder?)")
+            writer.write(img)
+            frames += 1
+    finally:
+        if writer is not None:
+            writer.release()
+    return frames
+
+
+def _decorate(img: np.ndarray, px_per_m: float, rec: ScannedRecording, n_paths: int, when: str = "") -> np.ndarray:
     """Title band above, legend and scale bar on a band below (never over the map)."""
     h, w = img.shape[:2]
     band = 110
     width = max(w, 760)
     out = np.full((h + band + 30, width, 3), 255, dtype=np.uint8)
     out[30:30 + h, :w] = img
-    title = f"{rec.path.name}: {rec.duration_s:.1f} s"
+    title = f"{rec.path.name}: {rec.duration_s:.1f} s" + (f"   {when}" if when else "")
     cv2.putText(out, title, (8, 21), cv2.FONT_HERSHEY_SIMPLEX, 0.6, TEXT_BGR, 1, cv2.LINE_AA)
     y = 30 + h + 22
     entries = [("line", SLAM_BGR, "slam/pose trajectory"), ("line", TRUTH_BGR, "sim/truth robot_map"),
@@ -248,3 +327,9 @@ def plot_recording(path: str | Path, out_png: str | Path, max_side_px: int = 140
         raise OSError(f"could not write {out_png}")
     summary.path = out_png
     return summary
+
+
+def video_recording(path: str | Path, out_mp4: str | Path, speed: float = 4.0) -> int:
+    """Write the run as an MP4 (the PNG's drawing, growing over time); returns the frames written."""
+    Path(out_mp4).parent.mkdir(parents=True, exist_ok=True)
+    return render_video(scan(path, PLOT_TOPICS), out_mp4, speed)

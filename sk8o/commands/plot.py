@@ -15,6 +15,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "rates and where tracking was lost; with a legend and a 1 m scale bar.")
     p.add_argument("file", type=Path, help="MCAP recording")
     p.add_argument("-o", "--output", type=Path, default=Path("run.png"), help="PNG to write (default run.png)")
+    p.add_argument("--video", type=Path, default=None, metavar="OUT.mp4",
+                   help="also write the run as it unfolded as an MP4 video")
+    p.add_argument("--video-speed", type=float, default=4.0, metavar="X",
+                   help="video playback speed in x real time (default 4)")
     p.add_argument("--max-side", type=int, default=1400, metavar="PX",
                    help="longest side of the map in pixels (default 1400; at most 120 px per metre)")
     p.set_defaults(func=run)
@@ -22,14 +26,20 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bus.recording import RecordingError
-    from debug.plot import NothingToPlotError, plot_recording
+    from debug.plot import NothingToPlotError, plot_recording, video_recording
 
+    if args.video_speed <= 0:
+        print("sk8o plot: --video-speed must be positive", file=sys.stderr)
+        return 2
     try:
         summary = plot_recording(args.file, args.output, args.max_side)
+        frames = video_recording(args.file, args.video, args.video_speed) if args.video else 0
     except (RecordingError, NothingToPlotError, OSError) as exc:
         print(f"sk8o plot: {exc}", file=sys.stderr)
         return 2
     print(f"wrote {summary.path} ({summary.width_px}x{summary.height_px} px, {summary.px_per_m:.0f} px/m): "
           f"{summary.paths} paths, {summary.slam_poses} poses, {summary.rate_pauses} rate pauses, "
           f"{summary.tracking_losses} tracking losses")
+    if args.video:
+        print(f"wrote {args.video} ({frames} frames at {args.video_speed:g}x real time)")
     return 0

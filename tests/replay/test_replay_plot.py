@@ -28,3 +28,21 @@ def test_plot_cli_writes_a_readable_png(mission_recording, tmp_path, capsys):
     img = cv2.imread(str(out))
     assert img is not None and img.shape[0] > 300 and img.shape[1] > 300
     assert "1 rate pauses, 1 tracking losses" in capsys.readouterr().out
+
+
+def test_plot_video_shows_the_run_growing_over_time(mission_recording, tmp_path, capsys):
+    out = tmp_path / "run.mp4"
+    assert sk8o(["plot", str(mission_recording), "-o", str(tmp_path / "run.png"), "--video", str(out),
+                 "--video-speed", "30"]) == 0
+    video = cv2.VideoCapture(str(out))
+    frames = []
+    while True:
+        ok, frame = video.read()
+        if not ok:
+            break
+        frames.append(frame)
+    assert len(frames) >= 10 and f"{len(frames)} frames" in capsys.readouterr().out
+    # The trajectory is drawn as it was driven: more of it at the end than at the start.
+    first, last = (int(np.count_nonzero(np.abs(f.astype(int) - np.array(SLAM_BGR)).sum(axis=2) < 60))
+                   for f in (frames[0], frames[-1]))
+    assert last > first + 100
