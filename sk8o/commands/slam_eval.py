@@ -65,25 +65,18 @@ def sim_frames(world_name: str, profile: str, width: int = 640, seed: int = 0,
     return frames
 
 
-def _transform(msg: Any) -> np.ndarray:
-    from bus.geometry import make_transform, rotation_from_quaternion
-
-    q = msg.rotation
-    t = msg.translation
-    return make_transform(rotation_from_quaternion(q.x, q.y, q.z, q.w), (t.x, t.y, t.z))
-
-
 def mcap_frames(path: str | Path) -> tuple[list[Frame], Any]:
     """Frames of a recording, each paired with the latest ``sim/truth`` at or before it."""
-    from bus.camera import Intrinsics
+    from bus.camera import frame_from_msg
+    from bus.geometry import transform_from_msg
     from bus.recording import read_messages
 
     truths: list[tuple[int, np.ndarray]] = []
-    images: list[Any] = []
+    images: list[tuple[int, Any]] = []
     for rec in read_messages(path, topics=["*camera/rgbd", "*sim/truth"]):
         msg = rec.decode()
         if rec.topic.endswith("sim/truth"):
-            truths.append((rec.log_time_ns, _transform(msg.t_map_camera)))
+            truths.append((rec.log_time_ns, transform_from_msg(msg.t_map_camera)))
         else:
             images.append((rec.log_time_ns, msg))
     if not images or not truths:
@@ -96,13 +89,9 @@ def mcap_frames(path: str | Path) -> tuple[list[Frame], Any]:
         k = int(np.searchsorted(truth_times, log_ns, side="right")) - 1
         if k < 0:
             continue
-        i = msg.intrinsics
-        intrinsics = Intrinsics(i.width, i.height, i.fx, i.fy, i.cx, i.cy, tuple(i.distortion) or (0.0,) * 5)
-        colour = np.frombuffer(msg.colour_rgb8, np.uint8).reshape(i.height, i.width, 3)
-        depth = np.frombuffer(msg.depth_u16, "<u2").reshape(i.height, i.width).astype(np.float32)
-        depth_m = depth * np.float32(msg.depth_scale_m or 0.001)
-        stamp_s = msg.timestamp.seconds + msg.timestamp.nanos * 1e-9
-        frames.append((colour, depth_m, stamp_s, truths[k][1]))
+        frame = frame_from_msg(msg)
+        intrinsics = frame.intrinsics
+        frames.append((frame.colour, frame.depth_m, frame.stamp_ns * 1e-9, truths[k][1]))
     return frames, intrinsics
 
 

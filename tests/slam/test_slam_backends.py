@@ -82,3 +82,32 @@ def test_slam_eval_command_rejects_a_malformed_sequence(capsys):
     assert "WORLD:PROFILE" in capsys.readouterr().err
     assert main(["slam-eval", "lab:figure_8"]) == 2
     assert "unknown drive profile" in capsys.readouterr().err
+
+
+def test_slam_eval_scores_a_recording_with_camera_frames_and_truth(tmp_path, capsys):
+    from bus.camera import frame_to_msg
+    from bus.geometry import fill_transform
+    from bus.recording import McapRecordingWriter
+    from bus_schemas import sk8o_msgs_pb2 as m
+    from sim.profiles import generate_sequence
+    from sim.world import load_world
+    from sk8o.cli import main
+    from sk8o.commands.slam_eval import start_pose
+
+    path = tmp_path / "drive.mcap"
+    writer = McapRecordingWriter(path)
+    world = load_world("lab")
+    for k, (frame, T_truth) in enumerate(generate_sequence(world, "straight_5m", SMALL, max_frames=10,
+                                                           start_pose=start_pose("lab", "straight_5m"))):
+        truth = m.SimTruth()
+        fill_transform(truth.t_map_camera, T_truth)
+        writer.write("sim/truth", truth.SerializeToString(), frame.stamp_ns, frame.stamp_ns, k)
+        writer.write("camera/rgbd", frame_to_msg(frame).SerializeToString(), frame.stamp_ns + 1,
+                     frame.stamp_ns, k)
+    writer.finish()
+
+    assert main(["slam-eval", str(path), "-o", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "tracked          10" in out
+    ate_cm = float(out.split("ATE RMSE")[1].split("cm")[0])
+    assert ate_cm < 2.0
