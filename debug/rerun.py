@@ -61,7 +61,9 @@ class RerunReport:
     recorded_span_s: float
     wall_s: float
     missing_inputs: int = 0
-    last_divergent: list[int] = field(default_factory=list)
+    # Node status changes that differ, in time order: "+" rerun only, "-" recorded only, "~" both at
+    # different times.
+    decision_changes: list[str] = field(default_factory=list)
 
     @property
     def identical(self) -> bool:
@@ -90,6 +92,43 @@ def _tree_lines(snap: m.TreeSnapshot) -> list[str]:
         stack.extend((c, depth + 1) for c in reversed(children.get(n.id, [])))
     c = snap.command
     lines.append(f"command {c.speed_mps:.4f} m/s {c.yaw_rate_rps:.4f} rad/s ({c.source})")
+    return lines
+
+
+class _Transitions:
+    """Node status changes of one side of the comparison, as (t_s, "name: A -> B")."""
+
+    def __init__(self) -> None:
+        self.status: dict[int, str] = {}
+        self.events: list[tuple[float, str]] = []
+
+    def add(self, t_s: float, snap: m.TreeSnapshot) -> None:
+        for n in snap.nodes:
+            before = self.status.get(n.id)
+            if before != n.status:
+                self.status[n.id] = n.status
+                if before is not None or n.status != "INVALID":
+                    self.events.append((t_s, f"{n.name}: {before or 'INVALID'} -> {n.status}"))
+
+
+def decision_changes(recorded: list[tuple[float, str]], rerun: list[tuple[float, str]],
+                     limit: int = 20) -> list[str]:
+    """The status changes that differ between the two runs, aligned like a diff, in time order."""
+    import difflib
+
+    out: list[tuple[float, str]] = []
+    matcher = difflib.SequenceMatcher(a=[e for _, e in recorded], b=[e for _, e in rerun], autojunk=False)
+    for tag, i1, i2, j1, j2 in matcher.get_opcodes():
+        if tag == "equal":
+            out += [(tb, f"~ {tb:8.3f} s  {e}  (recorded at {ta:.3f} s)")
+                    for (ta, e), (tb, _) in zip(recorded[i1:i2], rerun[j1:j2]) if abs(ta - tb) > 1e-6]
+            continue
+        out += [(t, f"- {t:8.3f} s  {e}  (recorded only)") for t, e in recorded[i1:i2]]
+        out += [(t, f"+ {t:8.3f} s  {e}  (rerun only)") for t, e in rerun[j1:j2]]
+    out.sort(key=lambda item: item[0])
+    lines = [text for _, text in out[:limit]]
+    if len(out) > limit:
+        lines.append(f"... and {len(out) - limit} more")
     return lines
 
 
@@ -184,9 +223,10 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
     first: Divergence | None = None
     divergent = 0
     missing = 0
-    last_divergent: list[int] = []
+    recorded_changes, rerun_changes = _Transitions(), _Transitions()
     for r in trees:
         recorded = r.decode()
+        t_s = rec.rel_s(r.log_time_ns)
         for ref in recorded.inputs:
             key = (ref.topic, ref.seq & 0xFFFFFFFF)
             received = decoded.get(key)
@@ -202,20 +242,21 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
         produced = result.snapshot
         if produced.mission != recorded.mission:
             produced.mission = recorded.mission
+        recorded_changes.add(t_s, recorded)
+        rerun_changes.add(t_s, produced)
         if produced.SerializeToString() == r.data:
             continue
         diffs = compare_snapshots(recorded, produced)
         if not diffs:
             continue
         divergent += 1
-        last_divergent = (last_divergent + [recorded.tick])[-5:]
         if first is None:
-            first = Divergence(recorded.tick, rec.rel_s(r.log_time_ns), diffs, _tree_lines(recorded),
-                               _tree_lines(produced))
+            first = Divergence(recorded.tick, t_s, diffs, _tree_lines(recorded), _tree_lines(produced))
     span_s = (trees[-1].log_time_ns - trees[0].log_time_ns) / 1e9 + period_s
     return RerunReport(str(rec.path), mission_file, sets, len(trees), divergent, first, recorded_result,
                        m.MissionStatus.State.Name(executive.state), executive.reason, span_s,
-                       time.perf_counter() - started, missing, last_divergent)
+                       time.perf_counter() - started, missing,
+                       decision_changes(recorded_changes.events, rerun_changes.events) if first else [])
 
 
 def format_report(report: RerunReport) -> str:
@@ -241,6 +282,9 @@ def format_report(report: RerunReport) -> str:
         b = d.rerun_tree[i] if i < len(d.rerun_tree) else ""
         mark = "  " if a == b else "!="
         lines.append(f"{a:<{width}}|{mark} {b}")
+    if report.decision_changes:
+        lines += ["", "decisions that differ on the same inputs (node status changes):"]
+        lines += [f"  {line}" for line in report.decision_changes]
     lines += ["", f"recorded result: {report.recorded_result}",
               f"rerun result on the same inputs: {report.rerun_result} ({report.rerun_reason})"]
     return "\n".join(lines)

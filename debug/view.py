@@ -93,6 +93,12 @@ class FoxgloveBridge:
         self.errors = 0
         self.logged: dict[str, int] = {}
 
+    def reset(self) -> None:
+        """Forget derived state (path, goal, node statuses): playback jumped in time."""
+        self._path = None
+        self._goal = None
+        self._node_status.clear()
+
     def _proto_channel(self, topic: str, message_type: type[Message]) -> foxglove.Channel:
         if topic not in self._channels:
             name = message_type.DESCRIPTOR.full_name
@@ -318,10 +324,17 @@ class RecordingPlayer:
             self._cond.notify_all()
 
     def seek(self, t_ns: int) -> None:
+        """Continue from the first message at or after ``t_ns`` (the latest grid and path before it
+        are sent again, so the scene is complete at once)."""
         with self._cond:
             self._index = bisect.bisect_left(self.times, int(t_ns))
             self._anchor = None
             self._did_seek = True
+            self.bridge.reset()
+            for topic in ("map/grid", "plan/path", "executive/status"):
+                earlier = [r for r in self.messages[:self._index] if r.topic == topic]
+                if earlier:
+                    self.bridge.handle(topic, earlier[-1].data, earlier[-1].log_time_ns)
             self._cond.notify_all()
 
     def set_rate(self, rate: float) -> None:

@@ -48,6 +48,9 @@ def test_rerun_with_an_edited_mission_file_diverges_where_its_change_acts(missio
     assert report.first is not None
     assert any("follow_carrot" in d.what or "goal_reached" in d.what for d in report.first.differences)
     assert report.first.tick > 25  # identical until the robot nears the goal
+    # The wider tolerance ends the drive earlier: the same status changes, sooner.
+    assert any(line.startswith("~") and "follow_carrot: RUNNING -> SUCCESS" in line
+               for line in report.decision_changes)
 
 
 def test_recorded_overrides_read_as_json_or_as_space_joined_texts():

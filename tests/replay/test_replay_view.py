@@ -84,3 +84,53 @@ def test_sk8o_view_command_serves_a_recording_to_a_foxglove_client(mission_recor
         proc.wait(10)
     assert proc.returncode == 0
     assert all(got.values()) and channels["/map/grid"]["encoding"] == "protobuf"
+
+
+class Handled:
+    """A bridge stand-in that records what the player hands it."""
+
+    def __init__(self) -> None:
+        self.items: list[tuple[str, int]] = []
+        self.cond = threading.Condition()
+
+    def handle(self, topic: str, data: bytes, log_time_ns: int) -> None:
+        with self.cond:
+            self.items.append((topic, log_time_ns))
+            self.cond.notify_all()
+
+    def reset(self) -> None:
+        pass
+
+    def wait_for(self, predicate, timeout_s: float = 10.0) -> bool:
+        with self.cond:
+            return self.cond.wait_for(lambda: predicate(self.items), timeout_s)
+
+
+def test_player_plays_pauses_and_seeks_on_recorded_time(mission_recording):
+    from debug.view import RecordingPlayer
+
+    handled = Handled()
+    player = RecordingPlayer(mission_recording, handled, rate=50.0)
+    runner = threading.Thread(target=player.run, daemon=True)
+    runner.start()
+    try:
+        assert not handled.wait_for(lambda items: items, timeout_s=0.2)  # nothing before play
+        player.play()
+        assert handled.wait_for(lambda items: len(items) > 20)
+        player.pause()
+        start, _ = player.time_range
+        target = start + 20_000_000_000
+        with handled.cond:
+            handled.items.clear()
+        player.seek(target)
+        # The scene is restored at once (latest grid, path and status before the target) ...
+        assert {topic for topic, _ in handled.items} == {"map/grid", "plan/path", "executive/status"}
+        restored = len(handled.items)
+        player.play()
+        assert handled.wait_for(lambda items: len(items) > restored + 5)
+        # ... then playback goes on from the target.
+        assert all(t >= target for _, t in handled.items[restored:])
+        assert player.state().current_time >= target
+    finally:
+        player.stop()
+        runner.join(5.0)
