@@ -88,7 +88,11 @@ def best_of(n: int, fn):
 
 
 def main() -> None:
-    tmp = Path(tempfile.mkdtemp(prefix="sk8o-replay-bench-"))
+    with tempfile.TemporaryDirectory(prefix="sk8o-replay-bench-") as tmp:
+        measure(Path(tmp))
+
+
+def measure(tmp: Path) -> None:
     # Thesis scenario: 7.5 s stationary mapping, drive to the goal, the camera covered for 1.5 s.
     thesis = tmp / "thesis.mcap"
     t0 = time.perf_counter()
