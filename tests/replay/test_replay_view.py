@@ -18,8 +18,10 @@ def test_view_of_a_recording_advertises_and_streams_grid_pose_and_tree(mission_r
     view = FoxgloveView(mission_recording, port=0, rate=20.0)
     try:
         channels, got = collect(f"ws://127.0.0.1:{view.port}", ["/map/grid", POSE_TOPIC, TREE_TEXT_TOPIC])
+        errors = view.bridge.errors
     finally:
         view.close()
+    assert errors == 0, "every recorded message converts"
     assert channels["/map/grid"]["schemaName"] == "foxglove.Grid"
     assert channels[POSE_TOPIC]["schemaName"] == "foxglove.PoseInFrame"
     assert {"/camera/colour", "/plan/markers", "/tf", "/executive/log"} <= set(channels)
