@@ -9,6 +9,7 @@ order, so a run is repeatable with a seed and its recording replays tick for tic
 
 from __future__ import annotations
 
+import json
 import math
 import time
 from dataclasses import asdict, dataclass, field
@@ -130,7 +131,7 @@ class ScenarioRunner:
         self.writer = None
         if config.record:
             self.writer = McapRecordingWriter(config.record, metadata={
-                "mission": str(Path(config.mission)), "overrides": " ".join(config.overrides),
+                "mission": str(Path(config.mission)), "overrides": json.dumps(list(config.overrides)), "control_period_s": repr(PERIOD_S),
                 "world": self.world.name, "seed": str(config.seed), "pose_source": config.pose_source,
                 "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot})
         for node in self.nodes.values():
