@@ -131,7 +131,7 @@ class ScenarioRunner:
         self.writer = None
         if config.record:
             self.writer = McapRecordingWriter(config.record, metadata={
-                "mission": str(Path(config.mission)), "overrides": json.dumps(list(config.overrides)), "control_period_s": repr(PERIOD_S),
+                "mission": str(Path(config.mission).resolve()), "overrides": json.dumps(list(config.overrides)), "control_period_s": repr(PERIOD_S),
                 "world": self.world.name, "seed": str(config.seed), "pose_source": config.pose_source,
                 "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot})
         for node in self.nodes.values():
