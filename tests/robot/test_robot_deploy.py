@@ -87,7 +87,6 @@ def small_recording(tmp_path_factory):
 
 
 def test_robot_and_executive_processes_exchange_over_a_router_in_client_mode(tmp_path, small_recording):
-    pytest.importorskip("pyrealsense2")
     router_ep = free_tcp_endpoint()
     lcm_url = private_lcm_url()
     check_lcm_loopback(lcm_url)

@@ -7,7 +7,11 @@ import threading
 import numpy as np
 import pytest
 
-pytest.importorskip("pyrealsense2", reason="the [robot] extra (pyrealsense2, libusb-1.0) is not installed")
+try:  # CI must run these: a missing library is an error with its fix, not a skip
+    import pyrealsense2  # noqa: F401
+except ImportError as exc:
+    raise ImportError(f"pyrealsense2 does not load ({exc}): pip install -e '.[robot]' and "
+                      "apt-get install libusb-1.0-0") from exc
 
 from bus import Node
 from bus.camera import D455_640x480
