@@ -54,8 +54,19 @@ def remaining_length_m(pose: tuple[float, float, float], path_xy: np.ndarray) ->
     return float(np.linalg.norm(np.diff(pts[i:], axis=0), axis=1).sum())
 
 
+_mask_cache: dict[tuple[int, int, int], np.ndarray] = {}
+
+
 def blocked_mask(grid: GridView, params: dict[str, Any]) -> np.ndarray:
-    return inflate(classify(grid.log_odds) == OCCUPIED, int(params.get("inflation_cells", 2)))
+    """Inflated obstacles of a grid, computed once per grid message and inflation."""
+    cells = int(params.get("inflation_cells", 2))
+    key = (id(grid.log_odds), grid.seq, cells)
+    mask = _mask_cache.get(key)
+    if mask is None:
+        _mask_cache.clear()  # only the newest grid matters
+        mask = inflate(classify(grid.log_odds) == OCCUPIED, cells)
+        _mask_cache[key] = mask
+    return mask
 
 
 def path_blocked(grid: GridView, path_xy: np.ndarray, params: dict[str, Any],
@@ -115,7 +126,10 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
         return False, "no map yet"
     try:
         log_odds, geometry = cover_points(grid.log_odds, grid.geometry, [pose[:2], goal])
-        result = plan_path(log_odds, geometry, pose[:2], goal,
+        blocked = blocked_mask(grid, params)
+        if geometry != grid.geometry:  # padded with unknown cells, which block nothing
+            blocked = cover_points(blocked.astype(np.float32), grid.geometry, [pose[:2], goal])[0] > 0.5
+        result = plan_path(log_odds, geometry, pose[:2], goal, blocked=blocked,
                            planner=params.get("planner", "bfs"),
                            inflation_cells=int(params.get("inflation_cells", 2)),
                            allow_unknown=bool(params.get("allow_unknown", True)))
