@@ -344,12 +344,13 @@ class LcmBridge(Node):
         self.last_sent = ref
 
     def close(self) -> None:
-        """Stop the timer, send one last zero so the robot never keeps the final reference."""
-        if not self._closed:
-            self._closed = True
-            with self._lock:
-                self._send(Reference(0.0, 0.0, m.MotorCommand.ZERO, True, "bridge stopping"), self.clock.now_ns())
-        super().close()
+        """Stop the timer and the LCM thread, then send one last zero: the motors never keep a reference."""
+        if self._closed:
+            return
+        self._closed = True
+        super().close()  # joins the timer first, so nothing can follow the final zero
+        with self._lock:
+            self._send(Reference(0.0, 0.0, m.MotorCommand.ZERO, True, "bridge stopping"), self.clock.now_ns())
 
 
 def run(bus: Bus | None = None, clock: Clock | None = None, **settings: Any) -> None:
