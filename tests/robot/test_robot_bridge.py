@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import signal
 import subprocess
+import sys
 import threading
 import time
 from pathlib import Path
@@ -238,7 +239,7 @@ def test_raw_lcm_bytes_are_recorded_to_mcap(bus, lcm_url, refs, tmp_path):
 def test_killing_the_executive_zeroes_references_within_0_35_s(bus, endpoint, lcm_url, refs):
     arbiter = ArbiterNode(bus)
     bridge = LcmBridge(bus, lcm_url=lcm_url)
-    child = subprocess.Popen([__import__("sys").executable, str(STUB), endpoint, "0.2", "0.1"],
+    child = subprocess.Popen([sys.executable, str(STUB), endpoint, "0.2", "0.1"],
                              env=python_env(), stdout=subprocess.PIPE, text=True)
     try:
         assert wait_for_node(bus, "executive", 20.0), "the executive stand-in never came up"
