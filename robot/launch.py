@@ -50,14 +50,19 @@ class RobotStack:
         self.bus.close()
 
 
-def start_robot(config: RobotConfig, clock: Clock | None = None, bus: Bus | None = None) -> RobotStack:
-    """Start the nodes; raises :class:`RobotLaunchError` (having closed what started) on failure."""
+def start_robot(config: RobotConfig, clock: Clock | None = None, bus: Bus | None = None,
+                lcm_writer: McapRecordingWriter | None = None) -> RobotStack:
+    """Start the nodes; raises :class:`RobotLaunchError` (having closed what started) on failure.
+
+    ``lcm_writer``: record the raw LCM link into this (caller-owned) MCAP writer, e.g. the bus
+    recorder's, so one recording holds both sides of the edge; otherwise ``lcm.record`` of the config.
+    """
     try:
         stack = RobotStack(bus or Bus(config.bus))
     except BusOpenError as exc:
         raise RobotLaunchError(f"{config.source}: cannot start the robot side: {exc}") from exc
     try:
-        if config.lcm_record is not None:
+        if lcm_writer is None and config.lcm_record is not None:
             stack.recorder = McapRecordingWriter(config.lcm_record, metadata={"robot": config.robot})
         # The camera first: without it nothing else is started (and nothing has to be undone).
         if config.camera is not None:
@@ -65,7 +70,7 @@ def start_robot(config: RobotConfig, clock: Clock | None = None, bus: Bus | None
         stack.nodes.append(LcmBridge(stack.bus, clock, lcm_url=config.lcm_url, scale=config.scale,
                                      joystick=config.joystick, channels=config.channels,
                                      silence_s=config.silence_s, rate_hz=config.bridge_rate_hz,
-                                     watch=config.watch, record=stack.recorder))
+                                     watch=config.watch, record=lcm_writer or stack.recorder))
         stack.nodes.append(ArbiterNode(stack.bus, clock, limits=config.limits, watchdog_s=config.watchdog_s,
                                        manual_hold_s=config.manual_hold_s, rate_hz=config.arbiter_rate_hz))
     except (RealSenseError, BridgeError) as exc:

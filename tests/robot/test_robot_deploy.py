@@ -138,3 +138,34 @@ def test_robot_and_executive_processes_exchange_over_a_router_in_client_mode(tmp
                     p.wait(timeout=10)
                 except subprocess.TimeoutExpired:
                     p.kill()
+
+
+def test_started_stack_records_the_lcm_link_into_a_given_writer_and_closes_with_zero(tmp_path):
+    from mcap.reader import make_reader
+
+    from bus.recording import McapRecordingWriter
+    from bus_schemas.lcm_gen.sk8o_lcm import motion_ref_t
+
+    url = private_lcm_url()
+    check_lcm_loopback(url)
+    ep = free_tcp_endpoint()
+    config = parse_robot_config(textwrap.dedent(f"""\
+        bus: {{mode: peer, listen: [{ep}], multicast_scouting: false, gossip_scouting: false}}
+        camera: {{enabled: false}}
+        lcm: {{url: "{url}"}}
+        """), "robot.yaml")
+    refs = LcmCollector(url, "SK8O_MOTION_REF")
+    writer = McapRecordingWriter(tmp_path / "run.mcap")
+    stack = start_robot(config, lcm_writer=writer)
+    try:
+        assert {n.name for n in stack.nodes} == {"bridge", "arbiter"}
+        refs.wait_for(lambda r: r.seq >= 3)
+    finally:
+        stack.close()
+        refs.close()
+    writer.finish()
+    with open(tmp_path / "run.mcap", "rb") as f:
+        sent = [motion_ref_t.decode(msg.data) for _, ch, msg in make_reader(f).iter_messages()
+                if ch.topic == "lcm/SK8O_MOTION_REF"]
+    assert len(sent) >= 3
+    assert sent[-1].bridge_zero and sent[-1].velocity_ref == 0.0
