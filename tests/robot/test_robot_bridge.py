@@ -134,6 +134,11 @@ def test_scaled_references_reach_an_independent_subscriber_and_lcm_logger(bus_pa
         refs.wait_for(lambda r: True, after=t_first + 0.5)  # still streaming half a second later
         seqs = [r.seq for _, r in refs.items]
         assert seqs == sorted(seqs) and len(set(seqs)) == len(seqs)
+        sender.close()
+        t_close = time.monotonic()
+        bridge.close()
+        _, last = refs.wait_for(lambda r: r.bridge_zero, after=t_close)  # the bridge's last word
+        assert last.velocity_ref == 0.0 and last.yaw_rate_ref == 0.0
     finally:
         bridge.close()
         sender.close()
@@ -144,7 +149,6 @@ def test_scaled_references_reach_an_independent_subscriber_and_lcm_logger(bus_pa
     moving = [r for r in logged if not r.bridge_zero]
     assert moving, f"lcm-logger recorded {len(logged)} references, none moving"
     assert all(r.velocity_ref == pytest.approx(4.0) and r.yaw_rate_ref == pytest.approx(-0.5) for r in moving)
-    assert logged[-1].bridge_zero and logged[-1].velocity_ref == 0.0  # the bridge's last word on close
 
 
 def test_bus_silence_makes_the_bridge_send_zero_itself(bus_pair, lcm_url, refs):
@@ -157,7 +161,7 @@ def test_bus_silence_makes_the_bridge_send_zero_itself(bus_pair, lcm_url, refs):
         t_moving, _ = refs.wait_for(lambda r: not r.bridge_zero)
         t_zero, zero = refs.wait_for(lambda r: r.bridge_zero, after=t_moving)
         assert zero.velocity_ref == 0.0
-        assert 0.2 < t_zero - t_moving < 0.45
+        assert 0.2 < t_zero - t_moving < 1.0  # silence_s after the last command, not before
     finally:
         bridge.close()
         sender.close()

@@ -122,11 +122,11 @@ def test_robot_and_executive_processes_exchange_over_a_router_in_client_mode(tmp
         assert any(cmd.mode == m.MotorCommand.AUTO for cmd in motors)
 
         executive.kill()
-        t_kill_seen, _ = refs.wait_for(lambda r: r.bridge_zero, after=t_moving)
+        t_zero, _ = refs.wait_for(lambda r: r.bridge_zero, after=t_moving)
         robot.send_signal(signal.SIGTERM)
         assert robot.wait(timeout=15) == 0
-        last = refs.items[-1][1]
-        assert last.bridge_zero and last.velocity_ref == 0.0
+        after_kill = [r for t, r in list(refs.items) if t >= t_zero]
+        assert all(r.velocity_ref == 0.0 and r.yaw_rate_ref == 0.0 for r in after_kill)
     finally:
         if viewer is not None:
             viewer.close()

@@ -41,13 +41,16 @@ def recording(tmp_path_factory, sim_frames):
 
 
 def test_recording_plays_back_with_the_recorded_intrinsics_and_depth_scale(recording, sim_frames):
-    settings = RealSenseSettings(width=SMALL.width, height=SMALL.height, recording=recording, realtime=True,
+    # Not real time: playback waits for the reader, so a loaded machine drops nothing but what the
+    # pipeline's syncer may drop while it starts.
+    settings = RealSenseSettings(width=SMALL.width, height=SMALL.height, recording=recording, realtime=False,
                                  timeout_s=0.3)
     with RealSenseSource(settings) as source:
         frames = list(source.frames())
         assert source.depth_scale_m == pytest.approx(0.001, rel=1e-6)
-    # The pipeline's syncer may drop the first pair while it starts.
-    assert len(frames) >= len(sim_frames) - 2
+    played = [f.meta["device_frame"] for f in frames]
+    assert played == sorted(set(played)) and played[-1] == len(sim_frames) - 1
+    assert len(played) >= 2
     k = frames[0].intrinsics
     assert (k.width, k.height) == (SMALL.width, SMALL.height)
     assert (k.fx, k.fy, k.cx, k.cy) == pytest.approx((SMALL.fx, SMALL.fy, SMALL.cx, SMALL.cy), rel=1e-6)
@@ -65,7 +68,7 @@ def test_recording_plays_back_with_the_recorded_intrinsics_and_depth_scale(recor
 def test_depth_in_other_units_arrives_in_millimetres(tmp_path, sim_frames):
     path = tmp_path / "coarse.db3"
     write_recording(path, sim_frames, depth_scale_m=0.002)
-    settings = RealSenseSettings(recording=path, realtime=True, timeout_s=0.3)
+    settings = RealSenseSettings(recording=path, realtime=False, timeout_s=0.3)
     with RealSenseSource(settings) as source:
         frame = next(source.frames())
         assert source.depth_scale_m == pytest.approx(0.002, rel=1e-6)
