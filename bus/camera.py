@@ -84,39 +84,50 @@ class RgbdFrame:
 
 
 class BadFrameError(ValueError):
-    """A camera/rgbd message whose buffers do not match its intrinsics."""
+    """A frame or camera/rgbd message whose buffers do not fit its width and height."""
+
+
+DEPTH_SCALE_M = 0.001  # the bus carries depth in millimetres
 
 
 def frame_to_msg(frame: RgbdFrame, source: str = "sim", frame_id: str = "camera"):
-    """sk8o.RgbdFrame message of one frame (depth in millimetres)."""
+    """Pack a frame for `camera/rgbd`; ``source`` is "realsense", "sim" or "replay"."""
     from bus_schemas import sk8o_msgs_pb2 as m
 
-    intr = frame.intrinsics
-    msg = m.RgbdFrame()
+    k = frame.intrinsics
+    h, w = frame.depth_mm.shape
+    if frame.colour.shape != (h, w, 3) or (w, h) != (k.width, k.height):
+        raise BadFrameError(f"colour {frame.colour.shape}, depth {frame.depth_mm.shape} and "
+                            f"intrinsics {k.width}x{k.height} must describe one image size")
+    msg = m.RgbdFrame(
+        frame_id=frame_id,
+        intrinsics=m.CameraIntrinsics(width=k.width, height=k.height, fx=k.fx, fy=k.fy, cx=k.cx, cy=k.cy,
+                                      distortion=list(k.distortion)),
+        colour_rgb8=np.ascontiguousarray(frame.colour).tobytes(),
+        depth_u16=np.ascontiguousarray(frame.depth_mm, dtype="<u2").tobytes(),
+        depth_scale_m=DEPTH_SCALE_M,
+        frame_index=int(frame.frame_index),
+        source=source,
+    )
     msg.timestamp.FromNanoseconds(int(frame.stamp_ns))
-    msg.frame_id = frame_id
-    msg.intrinsics.width, msg.intrinsics.height = intr.width, intr.height
-    msg.intrinsics.fx, msg.intrinsics.fy, msg.intrinsics.cx, msg.intrinsics.cy = intr.fx, intr.fy, intr.cx, intr.cy
-    msg.intrinsics.distortion.extend(intr.distortion)
-    msg.colour_rgb8 = np.ascontiguousarray(frame.colour).tobytes()
-    msg.depth_u16 = np.ascontiguousarray(frame.depth_mm, dtype="<u2").tobytes()
-    msg.depth_scale_m = 0.001
-    msg.frame_index = int(frame.frame_index)
-    msg.source = source
     return msg
 
 
 def frame_from_msg(msg) -> RgbdFrame:
-    """Inverse of :func:`frame_to_msg`; :class:`BadFrameError` when the sizes disagree."""
-    i = msg.intrinsics
-    w, h = int(i.width), int(i.height)
-    if w <= 0 or h <= 0 or len(msg.depth_u16) != w * h * 2 or len(msg.colour_rgb8) != w * h * 3:
-        raise BadFrameError(f"camera/rgbd frame {msg.frame_index}: {len(msg.depth_u16)} depth and "
-                            f"{len(msg.colour_rgb8)} colour bytes do not fit {w}x{h}")
-    if msg.depth_scale_m and abs(msg.depth_scale_m - 0.001) > 1e-12:
-        raise BadFrameError(f"depth scale {msg.depth_scale_m} m per unit; only millimetres are supported")
-    intrinsics = Intrinsics(w, h, i.fx, i.fy, i.cx, i.cy, tuple(i.distortion) or (0.0,) * 5)
-    depth = np.frombuffer(msg.depth_u16, dtype="<u2").reshape(h, w).astype(np.uint16)
-    colour = np.frombuffer(msg.colour_rgb8, dtype=np.uint8).reshape(h, w, 3).copy()
-    return RgbdFrame(colour, depth, intrinsics, msg.timestamp.ToNanoseconds(), int(msg.frame_index),
-                     {"source": msg.source})
+    """Unpack `camera/rgbd`; depth in another scale is converted to millimetres."""
+    k = msg.intrinsics
+    w, h = int(k.width), int(k.height)
+    if w <= 0 or h <= 0 or len(msg.colour_rgb8) != w * h * 3 or len(msg.depth_u16) != w * h * 2:
+        raise BadFrameError(f"camera/rgbd frame {msg.frame_index} {w}x{h} needs {w * h * 3} colour and "
+                            f"{w * h * 2} depth bytes, got {len(msg.colour_rgb8)} and {len(msg.depth_u16)}")
+    colour = np.frombuffer(msg.colour_rgb8, np.uint8).reshape(h, w, 3).copy()
+    depth = np.frombuffer(msg.depth_u16, "<u2").reshape(h, w).astype(np.uint16)
+    scale = msg.depth_scale_m or DEPTH_SCALE_M
+    if not np.isclose(scale, DEPTH_SCALE_M):
+        depth_mm = np.rint(depth * (scale / DEPTH_SCALE_M))
+        depth = np.clip(depth_mm, 0, np.iinfo(np.uint16).max).astype(np.uint16)
+    intrinsics = Intrinsics(width=w, height=h, fx=k.fx, fy=k.fy, cx=k.cx, cy=k.cy,
+                            distortion=tuple(k.distortion) or (0.0,) * 5)
+    return RgbdFrame(colour=colour, depth_mm=depth, intrinsics=intrinsics,
+                     stamp_ns=msg.timestamp.ToNanoseconds(), frame_index=int(msg.frame_index),
+                     meta={"source": msg.source})

@@ -24,7 +24,7 @@ import numpy as np
 from bus.camera import Intrinsics, RgbdFrame
 from bus.clock import Clock
 from bus.node import Bus, Node
-from robot.frames import frame_to_msg
+from bus.camera import frame_to_msg
 
 log = logging.getLogger("sk8o.robot.realsense")
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from sk8o.busargs import add_bus_arguments, bus_config_from_args
 
@@ -13,6 +14,7 @@ NODES = {
     "slam": "SLAM on camera/rgbd: slam/pose and slam/tracking",
     "arbiter": "manual vs auto, limits, watchdog, e-stop -> cmd/motors",
     "sim": "the simulator: cmd/motors in, camera/rgbd + sim/truth out",
+    "bridge": "LCM motor bridge: cmd/motors -> robot references, joystick -> cmd/manual (= sk8o bridge)",
 }
 
 
@@ -39,6 +41,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                            help="publish map/grid every S seconds (default 1.5)")
         elif name == "slam":
             k.add_argument("--backend", default="orb", help="tracker backend: orb (default) or orbslam3")
+        elif name == "bridge":
+            k.add_argument("--config", type=Path, default=None, help="robot config YAML (lcm, scale sections)")
+            k.add_argument("--lcm-url", default=None, help="LCM URL (default udpm://239.255.76.67:7667?ttl=0)")
+            k.add_argument("--record", type=Path, default=None, metavar="MCAP", help="record the raw LCM link")
         elif name == "sim":
             k.add_argument("--world", default="lab", help="world name or YAML file (default lab)")
             k.add_argument("--lockstep", action="store_true",
@@ -87,6 +93,12 @@ def _run_arbiter(args: argparse.Namespace) -> int:
 
     run(Bus(bus_config_from_args(args)))
     return 0
+
+
+def _run_bridge(args: argparse.Namespace) -> int:
+    from sk8o.commands.bridge import run
+
+    return run(args)
 
 
 def _run_sim(args: argparse.Namespace) -> int:

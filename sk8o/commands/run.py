@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 
@@ -50,24 +49,28 @@ def run(args: argparse.Namespace) -> int:
     if config.camera is None:
         print(f"sk8o run: {args.config}: no camera configured; a mission needs the D455", file=sys.stderr)
         return 2
+    from bus import Bus
+
+    bus = Bus(config.bus)
+    recorder = None
+    if args.record:  # one file for the bus and the raw LCM link
+        recorder_node = Node("recorder", bus)
+        recorder = Recorder(recorder_node, args.record, metadata={"mission": str(args.mission.resolve())})
     try:
-        stack = start_robot(config)
+        stack = start_robot(config, bus=bus, lcm_writer=recorder.writer if recorder else None)
     except RobotLaunchError as exc:
+        if recorder is not None:
+            recorder.close()
+        bus.close()
         print(f"sk8o run: {exc}", file=sys.stderr)
         return 2
-    bus = stack.bus
     extra = []
-    recorder = None
     try:
         slam = SlamNode(bus)
         perception = Node("perception", bus)
         PerceptionNode(perception, PerceptionConfig(pose_topic="slam/pose"))
         executive = ExecutiveNode(mission, bus)
         extra = [executive, perception, slam]
-        if args.record:
-            recorder_node = Node("recorder", bus)
-            recorder = Recorder(recorder_node, args.record, metadata={"mission": str(args.mission)})
-            extra.append(recorder_node)
         executive.start()
         install_signal_handlers(executive.stop_event)
         print(f"running {mission.name} on {config.robot} (Ctrl-C stops, motors get zero)", flush=True)
@@ -80,7 +83,6 @@ def run(args: argparse.Namespace) -> int:
     finally:
         for n in extra:
             n.close()
+        stack.close()  # the bridge last: the motors hear a final zero
         if recorder is not None:
             recorder.close()
-        time.sleep(0.1)
-        stack.close()

@@ -15,7 +15,7 @@ except ImportError as exc:
 
 from bus import Node
 from bus.camera import D455_640x480
-from robot.frames import msg_to_frame
+from bus.camera import frame_from_msg as msg_to_frame
 from robot.realsense import (CameraLostError, NoCameraError, RealSenseNode, RealSenseSettings, RealSenseSource,
                              UsbLinkError, check_usb_link, depth_to_mm)
 from robot.realsense_recording import write_recording
