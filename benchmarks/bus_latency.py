@@ -1,8 +1,11 @@
 """One-way latency and throughput between two processes: sk8o publish/subscribe vs raw Zenoh.
 
 Both sides read CLOCK_MONOTONIC (system-wide on Linux), so the receiver computes one-way latency from
-a send time the sender writes into the message. The sk8o path includes protobuf encoding, the
-envelope, registry decoding and the typed callback; raw Zenoh sends the same number of bytes.
+a send time the sender writes into the message. Both paths serialize the same protobuf message and
+parse it on arrival; the difference is sk8o's layer: the envelope (stamp, sequence, sender in the
+attachment), registry lookup, error counting and the typed callback. The depth-frame cases use
+camera/rgbd, a latest-value topic whose publisher drops rather than blocks when a reader falls behind,
+so a burst at full speed may deliver fewer frames than were sent.
 Run: python3 benchmarks/bus_latency.py [--count N]
 """
 
@@ -59,8 +62,14 @@ def receiver(endpoint: str, mode: str, kind: str, count: int, results, ready) ->
 
         node.subscribe(topic, on_msg)
     else:
-        def on_sample(sample) -> None:
+        from bus_schemas import sk8o_msgs_pb2 as m
+
+        message_type = m.SlamPose if kind == "pose" else m.RgbdFrame
+
+        def on_sample(sample) -> None:  # what a user of raw Zenoh does: read the bytes, parse them
             data = sample.payload.to_bytes()
+            msg = message_type()
+            msg.ParseFromString(data[8:])
             latencies.append(time.monotonic_ns() - struct.unpack_from("<q", data)[0])
             if len(latencies) >= count:
                 done.set()

@@ -17,6 +17,11 @@ class BadEnvelopeError(ValueError):
     pass
 
 
+def pack(stamp_ns: int, seq: int, sender_utf8: bytes) -> bytes:
+    """The attachment bytes, without building an Envelope (the publish hot path)."""
+    return _HEAD.pack(MAGIC, stamp_ns, seq) + sender_utf8
+
+
 @dataclass(frozen=True)
 class Envelope:
     stamp_ns: int
@@ -24,7 +29,7 @@ class Envelope:
     sender: str = ""
 
     def encode(self) -> bytes:
-        return _HEAD.pack(MAGIC, self.stamp_ns, self.seq) + self.sender.encode("utf-8")
+        return pack(self.stamp_ns, self.seq, self.sender.encode("utf-8"))
 
     @classmethod
     def decode(cls, data: bytes | None) -> "Envelope":

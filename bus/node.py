@@ -21,6 +21,7 @@ from google.protobuf.message import DecodeError, Message
 from bus.clock import Clock, WallClock, nanoseconds
 from bus.config import BusConfig
 from bus.envelope import BadEnvelopeError, Envelope
+from bus.envelope import pack as pack_envelope
 from bus_schemas.registry import Rate, Topic, key_expr, split_key, topic as lookup_topic
 
 log = logging.getLogger("sk8o.bus")
@@ -30,7 +31,7 @@ M = TypeVar("M", bound=Message)
 LIVELINESS_PREFIX = "@alive"
 
 
-@dataclass
+@dataclass(slots=True)
 class Received(Generic[M]):
     """A decoded message with its envelope."""
 
@@ -101,6 +102,8 @@ class Publisher(Generic[M]):
         )
         self._seq = 0
         self._lock = threading.Lock()
+        self._sender = node.name.encode("utf-8")
+        self._stats = node._stats[t.name]
 
     def publish(self, msg: M, stamp_ns: int | None = None) -> int:
         """Send ``msg``; returns its sequence number."""
@@ -118,8 +121,8 @@ class Publisher(Generic[M]):
             seq = self._seq if seq is None else seq
         stamp = self._node.clock.now_ns() if stamp_ns is None else int(stamp_ns)
         if self._node.send_to_bus:
-            self._pub.put(payload, attachment=Envelope(stamp, seq, self._node.name).encode())
-        self._node._stats[self.topic.name].published += 1
+            self._pub.put(payload, attachment=pack_envelope(stamp, seq, self._sender))
+        self._stats.published += 1
         for tap in self._node.taps:
             tap(self.topic.name, payload, stamp, seq)
         return seq

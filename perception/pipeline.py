@@ -15,6 +15,7 @@ import numpy as np
 from bus.camera import RgbdFrame
 from bus.geometry import R_BODY_OPTICAL, fill_transform, ypr_from_rotation
 from bus_schemas import sk8o_msgs_pb2 as m
+from perception.floor_anchor import FloorAnchor
 from perception.node import PerceptionConfig, PerceptionCore
 from perception.slam import RateEstimator, SlamCore, TrackingState
 
@@ -59,6 +60,7 @@ class PerceptionPipeline:
         self.core = PerceptionCore(config)
         self.slam = SlamCore(slam_backend, slam_config) if pose_source == "slam" else None
         self.truth_rates = RateEstimator()
+        self.anchor = FloorAnchor() if pose_source == "slam" else None
         self.aligned = False
         self._last_state: int | None = None
 
@@ -82,6 +84,8 @@ class PerceptionPipeline:
                                         matches=int(out.quality.matches), reason=out.reason,
                                         backend=self.slam.backend)
             T = out.T_map_camera if out.state.has_pose else None
+            if T is not None and self.aligned:
+                T = self.anchor.correct(frame, T)
             rates = out.rates
         else:
             if T_map_camera_truth is None:

@@ -113,6 +113,32 @@ def cover_points(log_odds: np.ndarray, geometry: GridGeometry, points: list[tupl
     return padded, new
 
 
+def planning_window(log_odds: np.ndarray, geometry: GridGeometry, points: list[tuple[float, float]],
+                    margin_m: float = 2.0) -> tuple[slice, slice]:
+    """Rows and columns that hold every known cell and the given points, plus a margin.
+
+    Searching the whole 20 x 20 m grid costs several times more than the part the robot has seen;
+    a route that leaves the seen area by more than the margin would run through unknown space
+    beyond it, which replanning could only correct after a long detour.
+    """
+    known = log_odds != 0.0
+    rows = np.flatnonzero(known.any(axis=1))
+    cols = np.flatnonzero(known.any(axis=0))
+    pr, pc = geometry.cell_of(np.array([p[0] for p in points]), np.array([p[1] for p in points]))
+    m = int(np.ceil(margin_m / geometry.cell_size_m))
+    r_lo = min([int(pr.min())] + ([int(rows[0])] if len(rows) else [])) - m
+    r_hi = max([int(pr.max())] + ([int(rows[-1])] if len(rows) else [])) + m + 1
+    c_lo = min([int(pc.min())] + ([int(cols[0])] if len(cols) else [])) - m
+    c_hi = max([int(pc.max())] + ([int(cols[-1])] if len(cols) else [])) + m + 1
+    return (slice(max(0, r_lo), min(geometry.height, r_hi)), slice(max(0, c_lo), min(geometry.width, c_hi)))
+
+
+def crop(geometry: GridGeometry, rows: slice, cols: slice) -> GridGeometry:
+    c = geometry.cell_size_m
+    return GridGeometry(c, cols.stop - cols.start, rows.stop - rows.start,
+                        geometry.origin_x_m + cols.start * c, geometry.origin_y_m + rows.start * c)
+
+
 def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: dict[str, Any], *,
               trigger: str, keep_unless_shorter_by_m: float | None = None) -> tuple[bool, str]:
     """Plan from the current pose; adopt and publish the path. Returns (ok, what happened)."""
@@ -129,6 +155,8 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
         blocked = blocked_mask(grid, params)
         if geometry != grid.geometry:  # padded with unknown cells, which block nothing
             blocked = cover_points(blocked.astype(np.float32), grid.geometry, [pose[:2], goal])[0] > 0.5
+        rows, cols = planning_window(log_odds, geometry, [pose[:2], goal])
+        log_odds, blocked, geometry = log_odds[rows, cols], blocked[rows, cols], crop(geometry, rows, cols)
         result = plan_path(log_odds, geometry, pose[:2], goal, blocked=blocked,
                            planner=params.get("planner", "bfs"),
                            inflation_cells=int(params.get("inflation_cells", 2)),
