@@ -93,10 +93,14 @@ def encoding_for(t: Topic) -> zenoh.Encoding:
 class Publisher(Generic[M]):
     """Stamps, sequences and sends one topic's messages."""
 
-    def __init__(self, node: "Node", t: Topic) -> None:
+    def __init__(self, node: "Node", t: Topic, block: bool | None = None) -> None:
+        """``block``: block instead of dropping when a reader falls behind (default: all but latest-value
+        topics block; replay blocks on every topic so nothing is lost at 10x)."""
         self._node = node
         self.topic = t
-        congestion = zenoh.CongestionControl.DROP if t.rate is Rate.LATEST else zenoh.CongestionControl.BLOCK
+        if block is None:
+            block = t.rate is not Rate.LATEST
+        congestion = zenoh.CongestionControl.BLOCK if block else zenoh.CongestionControl.DROP
         self._pub = node.bus.session.declare_publisher(
             node.bus.key(t.name), encoding=encoding_for(t), congestion_control=congestion
         )

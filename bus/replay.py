@@ -16,10 +16,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
 
-import zenoh
 
 from bus.clock import ReplayClock
-from bus.node import Node, Publisher, encoding_for
+from bus.node import Node, Publisher
 from bus.recording import RecordedMessage, RecordingError, read_messages
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import TOPICS, Topic
@@ -64,19 +63,6 @@ class ReplayStats:
     clock_ticks: int = 0
     last_log_time_ns: int = 0
     wall_s: float = 0.0
-
-
-class _BlockingPublisher(Publisher):
-    """A Publisher that blocks instead of dropping whatever the topic's rate class."""
-
-    def __init__(self, node: Node, t: Topic) -> None:  # noqa: D107 - same fields as Publisher
-        self._node = node
-        self.topic = t
-        self._pub = node.bus.session.declare_publisher(
-            node.bus.key(t.name), encoding=encoding_for(t), congestion_control=zenoh.CongestionControl.BLOCK
-        )
-        self._seq = 0
-        self._lock = threading.Lock()
 
 
 class Replayer:
@@ -132,7 +118,7 @@ class Replayer:
     # --- playing ----------------------------------------------------------------------------------
     def publisher(self, topic_name: str) -> Publisher:
         if topic_name not in self._publishers:
-            self._publishers[topic_name] = _BlockingPublisher(self.node, TOPICS[topic_name])
+            self._publishers[topic_name] = Publisher(self.node, TOPICS[topic_name], block=True)
         return self._publishers[topic_name]
 
     def _selection(self) -> list[str]:
