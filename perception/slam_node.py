@@ -12,6 +12,7 @@ from bus import Bus, Clock, Node
 from bus.camera import BadFrameError, frame_from_msg
 from bus.geometry import make_transform, rotation_from_quaternion
 from bus.node import Received
+from perception.floor_anchor import FloorAnchor
 from perception.pipeline import _STATE, pose_message
 from perception.slam import SlamCore
 from bus_schemas import sk8o_msgs_pb2 as m
@@ -24,6 +25,7 @@ class SlamNode(Node):
                  config: dict | None = None) -> None:
         super().__init__("slam", bus, clock)
         self.core = SlamCore(backend, config)
+        self.anchor = FloorAnchor()
         self.aligned = False
         self.bad_frames = 0
         self._frame: Received | None = None
@@ -73,7 +75,8 @@ class SlamNode(Node):
         stamp = frame.stamp_ns
         state = _STATE[out.state]
         if out.state.has_pose and self.aligned:
-            self.publish("slam/pose", pose_message(out.T_map_camera, stamp, out.rates, "slam"), stamp)
+            T = self.anchor.correct(frame, out.T_map_camera)
+            self.publish("slam/pose", pose_message(T, stamp, out.rates, "slam"), stamp)
         if state != self._last_state or stamp - self._last_tracking_ns >= TRACKING_PERIOD_NS:
             t = m.TrackingStatus(state=state, inliers=int(out.quality.inliers),
                                  matches=int(out.quality.matches), reason=out.reason, backend=self.core.backend)
