@@ -8,7 +8,7 @@ import numpy as np
 from py_trees.common import Status
 
 from skills.base import Skill
-from skills.control import CarrotFollower, FollowerParams
+from skills.control import LAWS, CarrotFollower, FollowerParams
 from skills.params import MAX_SPEED_MPS, MAX_YAW_RATE_DPS, TOLERANCE
 from skills.spec import Param, behaviour_for, register_skill
 
@@ -26,6 +26,8 @@ SPEC = register_skill(
         TOLERANCE,
         Param("no_progress_timeout_s", "float", unit="s", default=10.0, min=0.5, max=600.0,
               doc="fail when the distance to the goal has not shrunk for this long"),
+        Param("law", "str", default="thesis", choices=LAWS,
+              doc="thesis: fixed 0.5 m carrot (cuts sharp corners); rpp: regulated pure pursuit"),
     ],
     doc="Drive along the blackboard path with the carrot law, publishing cmd/auto; RUNNING until within "
         "tolerance_m of the goal (SUCCESS); FAILURE when no progress; zero command on every termination.",
@@ -46,7 +48,7 @@ class FollowCarrot(Skill):
     def initialise(self) -> None:
         p = self.params
         self.follower = CarrotFollower(FollowerParams(
-            lookahead_m=p["lookahead_m"], max_speed_mps=p["max_speed_mps"],
+            law=p["law"], lookahead_m=p["lookahead_m"], max_speed_mps=p["max_speed_mps"],
             max_yaw_rate_rps=math.radians(p["max_yaw_rate_dps"]), smoothing_tau_s=p["filter_time_constant_s"],
             goal_tolerance_m=p["tolerance_m"]))
         self._best_remaining_m = math.inf

@@ -157,3 +157,19 @@ def test_sk8o_mission_pause_from_another_process_pauses_the_executive(harness, b
     assert "paused" in out and "coffee" in out
     assert harness.exe.executive.state == S.PAUSED
     assert (cmd.speed_mps, cmd.yaw_rate_rps) == (0.0, 0.0)
+
+
+def test_follow_carrot_with_the_rpp_law_also_reaches_the_goal(bus_pair):
+    from tests.executive.harness import TEST_MISSION
+
+    text = TEST_MISSION.replace("follow_carrot: {tolerance_m: 0.15}", "follow_carrot: {tolerance_m: 0.15, law: rpp}")
+    assert text != TEST_MISSION
+    h = ExecutiveHarness(bus_pair, text)
+    h.send_grid(*open_room())
+    for _ in range(15 * 40):
+        h.tick()
+        if h.exe.executive.finished:
+            break
+    assert h.exe.executive.state == S.SUCCEEDED, h.exe.executive.reason
+    assert math.hypot(h.x - 3.0, h.y) < 0.2
+    h.close()
