@@ -17,6 +17,7 @@ from pathlib import Path
 from bus.recording import RecordedMessage, RecordingError
 from bus_schemas import sk8o_msgs_pb2 as m
 from debug.scan import ScannedRecording, scan
+from debug.treewalk import walk_tree
 
 # Topics decoded for the timeline; everything else (camera frames, grids, poses) is only counted.
 TIMELINE_TOPICS = ("executive/tree", "executive/status", "slam/tracking", "plan/path", "perception/control",
@@ -237,15 +238,9 @@ def format_tree(tree: TreeAt) -> str:
     lines = [f"tree at t = {tree.t_s:.3f} s: tick {tree.tick} of {tree.mission}, root {tree.root_status}",
              f"command  {c['speed_mps']:.3f} m/s, {math.degrees(c['yaw_rate_rps']):.1f} deg/s from {c['source']}",
              ""]
-    children: dict[int, list[dict]] = {}
-    for n in tree.nodes:
-        children.setdefault(n["parent_id"], []).append(n)
-    stack = [(n, 0) for n in reversed(children.get(0, []))]
-    while stack:  # pre-order: a parent above its children, children in tick order
-        n, depth = stack.pop()
+    for n, depth in walk_tree(tree.nodes, lambda n: n["id"], lambda n: n["parent_id"]):
         feedback = f"  - {n['feedback']}" if n["feedback"] else ""
         lines.append(f"  {'  ' * depth}[{n['status']:<7}] {n['name']} ({n['kind']}){feedback}")
-        stack.extend((c, depth + 1) for c in reversed(children.get(n["id"], [])))
     lines += ["", "blackboard (* = changed this tick)"]
     for k, v in sorted(tree.blackboard.items()):
         text = json.dumps(v)

@@ -23,6 +23,7 @@ from debug.scan import scan
 from executive.inputs import INPUT_TOPICS, InputCollector
 from executive.mission import load_mission
 from executive.runtime import Executive
+from debug.treewalk import walk_snapshot
 
 DEFAULT_CONTROL_PERIOD_S = 1.0 / 15.0
 
@@ -81,15 +82,8 @@ class RerunReport:
 
 
 def _tree_lines(snap: m.TreeSnapshot) -> list[str]:
-    children: dict[int, list[m.TreeNode]] = {}
-    for n in snap.nodes:
-        children.setdefault(n.parent_id, []).append(n)
-    lines: list[str] = []
-    stack = [(n, 0) for n in reversed(children.get(0, []))]
-    while stack:
-        n, depth = stack.pop()
-        lines.append(f"{'  ' * depth}[{n.status}] {n.name}" + (f": {n.feedback}" if n.feedback else ""))
-        stack.extend((c, depth + 1) for c in reversed(children.get(n.id, [])))
+    lines = [f"{'  ' * depth}[{n.status}] {n.name}" + (f": {n.feedback}" if n.feedback else "")
+             for n, depth in walk_snapshot(snap)]
     c = snap.command
     lines.append(f"command {c.speed_mps:.4f} m/s {c.yaw_rate_rps:.4f} rad/s ({c.source})")
     return lines

@@ -33,6 +33,7 @@ from bus.recording import RecordedMessage
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import TOPICS
 from debug.scan import scan
+from debug.treewalk import walk_snapshot
 
 log = logging.getLogger("sk8o.view")
 
@@ -65,15 +66,8 @@ def _yaw_quaternion(yaw_rad: float) -> tuple[float, float, float, float]:
 
 def tree_text(snap: m.TreeSnapshot) -> dict:
     """The tree as indented lines '[STATUS] name - feedback', parents above children."""
-    children: dict[int, list[m.TreeNode]] = {}
-    for n in snap.nodes:
-        children.setdefault(n.parent_id, []).append(n)
-    lines: list[str] = []
-    stack = [(n, 0) for n in reversed(children.get(0, []))]
-    while stack:
-        n, depth = stack.pop()
-        lines.append(f"{'  ' * depth}[{n.status}] {n.name}" + (f" - {n.feedback}" if n.feedback else ""))
-        stack.extend((c, depth + 1) for c in reversed(children.get(n.id, [])))
+    lines = [f"{'  ' * depth}[{n.status}] {n.name}" + (f" - {n.feedback}" if n.feedback else "")
+             for n, depth in walk_snapshot(snap)]
     c = snap.command
     command = f"{c.speed_mps:.2f} m/s, {np.degrees(c.yaw_rate_rps):.1f} deg/s ({c.source})"
     return {"tick": int(snap.tick), "root": snap.root_status, "command": command, "lines": lines,
