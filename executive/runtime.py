@@ -103,7 +103,7 @@ class Executive:
                                     source=ctx.out.command_source or "executive:idle")
         command.timestamp.FromNanoseconds(snapshot.now_ns)
         snap = self._snapshot(snapshot, command)
-        status = self._status(snapshot)
+        status = self.status(snapshot)
         key = (status.state, status.reason, status.active_skill)
         changed = key != self._last_status_key
         self._last_status_key = key
@@ -123,7 +123,7 @@ class Executive:
         snap.command.CopyFrom(command)
         return snap
 
-    def _status(self, snapshot: InputSnapshot) -> m.MissionStatus:
+    def status(self, snapshot: InputSnapshot) -> m.MissionStatus:
         st = m.MissionStatus(mission=self.mission.name, state=self.state, reason=self.reason,
                              tick=self.tick_count, replans=self.ctx.counters["replans"])
         st.timestamp.FromNanoseconds(snapshot.now_ns)

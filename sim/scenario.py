@@ -226,7 +226,7 @@ class ScenarioRunner:
         if not self.executive.finished:
             self.executive.state = S.FAILED
             self.executive.reason = f"sim time limit of {cfg.max_sim_s:.0f} s reached"
-            final = self.executive._status(self.collector.take(self.clock.now_ns()))
+            final = self.executive.status(self.collector.take(self.clock.now_ns()))
             self._publish("executive", "executive/status", final, self.clock.now_ns())
         wall = time.perf_counter() - wall0
         return self._summary(wall, lost_s, paused_s, min_clearance, violations)

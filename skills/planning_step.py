@@ -86,9 +86,11 @@ def path_blocked(grid: GridView, path_xy: np.ndarray, params: dict[str, Any],
 MAX_PLANNING_EXTENT_M = 200.0
 
 
-def cover_points(log_odds: np.ndarray, geometry: GridGeometry, points: list[tuple[float, float]],
-                 margin_m: float = 2.0) -> tuple[np.ndarray, GridGeometry]:
-    """The grid padded with unknown cells so that every point lies inside (goals beyond the map).
+def cover_points(geometry: GridGeometry, points: list[tuple[float, float]], margin_m: float = 2.0
+                 ) -> tuple[tuple[tuple[int, int], tuple[int, int]], GridGeometry]:
+    """Padding (np.pad widths: rows, cols) that puts every point inside the grid, and the new geometry.
+
+    Pad the log-odds with 0 (unknown) and the obstacle mask with False (goals beyond the map).
 
     Beyond the mapped area nothing is known, which is exactly what unknown cells say; the planner's
     second pass may route through them and the replan policy corrects the route as the map grows.
@@ -103,14 +105,14 @@ def cover_points(log_odds: np.ndarray, geometry: GridGeometry, points: list[tupl
     pad_right = max(0, int(np.ceil((max(xs) + margin_m - x1) / c)))
     pad_down = max(0, int(np.ceil((y0 - (min(ys) - margin_m)) / c)))
     pad_up = max(0, int(np.ceil((max(ys) + margin_m - y1) / c)))
+    widths = ((pad_down, pad_up), (pad_left, pad_right))
     if not (pad_left or pad_right or pad_down or pad_up):
-        return log_odds, geometry
+        return widths, geometry
     new = GridGeometry(c, g.width + pad_left + pad_right, g.height + pad_down + pad_up,
                        x0 - pad_left * c, y0 - pad_down * c)
     if max(new.width, new.height) * c > MAX_PLANNING_EXTENT_M:
         raise OutsideGridError(f"goal is more than {MAX_PLANNING_EXTENT_M:.0f} m from the mapped area")
-    padded = np.pad(log_odds, ((pad_down, pad_up), (pad_left, pad_right)), constant_values=0.0)
-    return padded, new
+    return widths, new
 
 
 def planning_window(log_odds: np.ndarray, geometry: GridGeometry, points: list[tuple[float, float]],
@@ -151,10 +153,9 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
     if grid is None:
         return False, "no map yet"
     try:
-        log_odds, geometry = cover_points(grid.log_odds, grid.geometry, [pose[:2], goal])
-        blocked = blocked_mask(grid, params)
-        if geometry != grid.geometry:  # padded with unknown cells, which block nothing
-            blocked = cover_points(blocked.astype(np.float32), grid.geometry, [pose[:2], goal])[0] > 0.5
+        widths, geometry = cover_points(grid.geometry, [pose[:2], goal])
+        log_odds = np.pad(grid.log_odds, widths, constant_values=0.0)  # unknown beyond the map
+        blocked = np.pad(blocked_mask(grid, params), widths, constant_values=False)
         rows, cols = planning_window(log_odds, geometry, [pose[:2], goal])
         log_odds, blocked, geometry = log_odds[rows, cols], blocked[rows, cols], crop(geometry, rows, cols)
         result = plan_path(log_odds, geometry, pose[:2], goal, blocked=blocked,
