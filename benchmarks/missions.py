@@ -1,6 +1,6 @@
 """Every scenario with the full stack (SLAM pose) at 640x480, and the thesis scenario at 320x240.
 
-Prints, per scenario: result, mission time, minimum clearance, collisions, safety violations and the
+Prints, per scenario: result, mission time, minimum clearance, contacts, safety violations and the
 simulation speed in x real time (the whole stack: render, SLAM, mapping, executive, arbiter, dynamics,
 in one process on this machine).
 Run: python3 benchmarks/missions.py [--only NAME ...]
@@ -44,15 +44,15 @@ def main() -> None:
     fast = run("thesis_lab", 320, 240)
     rows.append(("thesis_lab", "320x240", fast, fast.success))
     print(f"{'scenario':<16} {'res':<8} {'result':<10} {'as expected':<11} {'time s':>7} {'clear m':>8} "
-          f"{'coll':>5} {'unsafe':>6} {'x real':>7}")
+          f"{'cont':>5} {'unsafe':>6} {'x real':>7}")
     for name, res, s, ok in rows:
         print(f"{name:<16} {res:<8} {s.result:<10} {'yes' if ok else 'NO':<11} {s.sim_time_s:>7.1f} "
-              f"{s.min_clearance_m:>8.2f} {s.collisions:>5} {len(s.safety_violations):>6} {s.speed_x_realtime:>7.2f}")
+              f"{s.min_clearance_m:>8.2f} {s.contacts:>5} {len(s.safety_violations):>6} {s.speed_x_realtime:>7.2f}")
     full = [r for r in rows if r[1] == "640x480"]
     expected = sum(1 for r in full if r[3])
-    collisions = sum(r[2].collisions for r in rows)
+    contacts = sum(r[2].contacts for r in rows)
     slowest = min(r[2].speed_x_realtime for r in full)
-    print(f"missions {expected}/{len(full)} as expected (goal all) | collisions {collisions} (goal 0) | "
+    print(f"missions {expected}/{len(full)} as expected (goal all) | contacts {contacts} (goal 0) | "
           f"640x480 slowest {slowest:.2f}x real time (goal >= 1) | 320x240 {fast.speed_x_realtime:.2f}x (goal >= 3)")
 
 

@@ -53,11 +53,11 @@ _TOPICS = [
     Topic("cmd/manual", m.VelocityCommand, Rate.STREAM, "joystick references"),
     Topic("cmd/estop", m.EStop, Rate.EVENT, "latched emergency stop"),
     Topic("cmd/motors", m.MotorCommand, Rate.STREAM, "references sent to the motors + arbiter mode"),
-    Topic("robot/state", m.RobotState, Rate.LATEST, "motor board state (battery, balancing)"),
+    Topic("robot/state", m.RobotState, Rate.LATEST, "motor board state (battery, balancing, wheel odometry)"),
     Topic("executive/tree", m.TreeSnapshot, Rate.STREAM, "tree snapshot every tick"),
     Topic("executive/status", m.MissionStatus, Rate.LATEST, "mission state, on change + 1 Hz"),
     Topic("executive/command", m.OperatorCommand, Rate.EVENT, "operator: pause/resume/abort/goal"),
-    Topic("sim/truth", m.SimTruth, Rate.STREAM, "simulator ground truth and collisions"),
+    Topic("sim/truth", m.SimTruth, Rate.STREAM, "simulator ground truth and contacts"),
     Topic("clock", m.ClockTick, Rate.LATEST, "simulated or replayed time"),
     Topic("log", Log, Rate.STREAM, "human-readable log lines (foxglove.Log)"),
 ]

@@ -2,7 +2,8 @@
 
 The timeline puts every decision on one line with its time (seconds since the recording's first
 message): node status changes with the node's own feedback, mission state changes, tracking state
-changes, replans with their trigger, mapping pauses and resumes, watchdog and e-stop events. `tree_at`
+changes, replans with their trigger, mapping pauses and resumes, watchdog and e-stop events, and (in
+simulated runs) every contact of the robot with an obstacle, from `sim/truth`. `tree_at`
 shows the whole tree at one instant with the blackboard and the inputs that tick saw, which answers
 "why did the robot do that at t = 12.3 s?".
 """
@@ -21,10 +22,10 @@ from debug.treewalk import walk_tree
 
 # Topics decoded for the timeline; everything else (camera frames, grids, poses) is only counted.
 TIMELINE_TOPICS = ("executive/tree", "executive/status", "slam/tracking", "plan/path", "perception/control",
-                   "cmd/motors", "cmd/estop")
+                   "cmd/motors", "cmd/estop", "sim/truth")
 # Inputs a tick refers to, looked up when the tree at an instant is shown.
 INPUT_TOPICS = ("slam/pose", "slam/tracking", "map/grid", "perception/floor", "perception/status",
-                "executive/command")
+                "robot/state", "executive/command")
 
 
 class NoTreeError(RecordingError):
@@ -34,7 +35,7 @@ class NoTreeError(RecordingError):
 @dataclass
 class Event:
     t_s: float
-    kind: str  # node, mission, tracking, replan, mapping, watchdog, estop
+    kind: str  # node, mission, tracking, replan, mapping, watchdog, estop, contact
     text: str
     tick: int = 0
 
@@ -50,6 +51,9 @@ class Inspection:
     reason: str
     ticks: int
     events: list[Event] = field(default_factory=list)
+    simulated: bool = False  # the recording has sim/truth, so contacts are known
+    contacts: int = 0  # contact onsets with obstacles
+    first_contact: str = ""  # the first one, described
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -71,6 +75,10 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
     last_state: int | None = None
     last_tracking: int | None = None
     last_mode: int | None = None
+    in_contact = False
+    contacts = 0
+    first_contact = ""
+    simulated = False
     ticks = 0
     for r in rec.messages:
         t_s = rec.rel_s(r.log_time_ns)
@@ -124,11 +132,29 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
             e = r.decode()
             events.append(Event(t_s, "estop", ("e-stop engaged" if e.engaged else "e-stop cleared")
                                 + (f" by {e.source}" if e.source else "") + (f": {e.reason}" if e.reason else "")))
+        elif r.topic == "sim/truth":
+            truth = r.decode()
+            simulated = True
+            if truth.in_collision and not in_contact:
+                contacts += 1
+                text = _contact_text(truth)
+                first_contact = first_contact or f"at {t_s:.2f} s, {text}"
+                events.append(Event(t_s, "contact", text))
+            elif in_contact and not truth.in_collision:
+                events.append(Event(t_s, "contact", f"contact ended: clearance {truth.min_clearance_m:.2f} m"))
+            in_contact = truth.in_collision
     topics = [{"topic": c.topic, "type": c.schema_name, "count": c.count, "rate_hz": round(c.rate_hz, 2),
                "megabytes": round(c.bytes / 1e6, 3)} for c in sorted(rec.topics.values(), key=lambda c: c.topic)]
     meta = rec.sk8o_metadata
     return Inspection(str(rec.path), rec.duration_s, topics, mission, meta.get("mission", ""),
-                      result or "UNKNOWN", reason, ticks, events)
+                      result or "UNKNOWN", reason, ticks, events, simulated, contacts, first_contact)
+
+
+def _contact_text(truth: m.SimTruth) -> str:
+    """One contact onset: what was touched and where the robot stood (map frame)."""
+    what = truth.contact_obstacle or "an obstacle"
+    return (f"contact with {what}, robot at x {truth.robot_map.x_m:.2f}, y {truth.robot_map.y_m:.2f} m "
+            f"(map frame; sim clock {truth.timestamp.ToNanoseconds() / 1e9:.2f} s)")
 
 
 @dataclass
@@ -212,6 +238,11 @@ def _describe_input(r: RecordedMessage) -> str:
                 else f"invalid: {msg.reason}")
     if r.topic == "perception/status":
         return "mapping " + ("on" if msg.mapping_enabled else f"paused ({msg.pause_reason})")
+    if r.topic == "robot/state":
+        mode = "balancing" if msg.balancing else (msg.balance_mode or "not balancing")
+        odometry = (f"wheels {msg.measured_speed_mps:.3f} m/s, {math.degrees(msg.measured_yaw_rate_rps):.1f} deg/s"
+                    if msg.odometry_valid else "no odometry")
+        return f"battery {msg.battery_v:.1f} V, {mode}, {odometry}"
     if r.topic == "executive/command":
         return _state_name(m.OperatorCommand.Action, msg.action).lower() + (f" by {msg.sender}" if msg.sender else "")
     return type(msg).__name__
@@ -222,8 +253,12 @@ def format_inspection(ins: Inspection) -> str:
     lines = [f"recording  {ins.path}",
              f"duration   {ins.duration_s:.2f} s, {ins.ticks} ticks",
              f"mission    {ins.mission or '?'}" + (f" ({ins.mission_file})" if ins.mission_file else ""),
-             f"result     {ins.result}" + (f": {ins.reason}" if ins.reason else ""),
-             "", f"{'topic':<22} {'type':<26} {'count':>7} {'rate Hz':>8} {'MB':>8}"]
+             f"result     {ins.result}" + (f": {ins.reason}" if ins.reason else "")]
+    if ins.simulated:
+        plural = "s" if ins.contacts > 1 else ""
+        lines.append("contact    " + (f"{ins.contacts} onset{plural}, first: {ins.first_contact}" if ins.contacts
+                                      else "none"))
+    lines += ["", f"{'topic':<22} {'type':<26} {'count':>7} {'rate Hz':>8} {'MB':>8}"]
     for t in ins.topics:
         lines.append(f"{t['topic']:<22} {t['type']:<26} {t['count']:>7} {t['rate_hz']:>8.2f} {t['megabytes']:>8.2f}")
     lines += ["", f"decision timeline ({len(ins.events)} events)"]

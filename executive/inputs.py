@@ -9,7 +9,8 @@ from bus.gridmap import BadGridError, msg_to_grid
 from bus.node import Node, Received
 from skills.inputs import GridView, InputSnapshot
 
-LATEST_TOPICS = ("slam/pose", "slam/tracking", "map/grid", "perception/floor", "perception/status")
+LATEST_TOPICS = ("slam/pose", "slam/tracking", "map/grid", "perception/floor", "perception/status",
+                 "robot/state")
 EVENT_TOPICS = ("executive/command",)
 INPUT_TOPICS = LATEST_TOPICS + EVENT_TOPICS
 

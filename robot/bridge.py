@@ -4,7 +4,8 @@ The bridge is the last line of defence before the wheels. It sends zero referenc
 the bus goes silent (no `cmd/motors` for ``silence_s``) or when a watched node (the arbiter, the
 executive) loses its liveliness token, and only resumes once both are healthy again. It also
 carries the robot's other LCM traffic onto the bus: joystick -> `cmd/manual` (the arbiter lets it
-override autonomy) and controller state -> `robot/state`.
+override autonomy) and controller state -> `robot/state` (with the wheels' measured speed and yaw
+rate converted to SI by the same factors as the motion reference).
 
 ``BridgeCore`` is the pure decision (times passed in, no bus, no LCM); ``LcmBridge`` is the adapter.
 """
@@ -180,9 +181,19 @@ def joystick_to_manual(js: joystick_t, scale: JoystickScale) -> m.VelocityComman
                              source="joystick", active=bool(js.deadman))
 
 
-def state_to_msg(st: robot_state_t) -> m.RobotState:
+def state_to_msg(st: robot_state_t, scale: ReferenceScale | None = None) -> m.RobotState:
+    """The motor board's state -> `robot/state`, measured motion in SI by the motion reference's factors.
+
+    Without ``odometry_valid`` the measured fields stay zero, whatever the board put in them; a
+    non-finite measurement makes the odometry invalid rather than reach the bus.
+    """
     msg = m.RobotState(battery_v=st.battery_v, balance_mode=st.balance_mode, balancing=bool(st.balancing))
     msg.timestamp.FromMicroseconds(int(st.utime))
+    valid = bool(st.odometry_valid) and math.isfinite(st.velocity_measured) and math.isfinite(st.yaw_rate_measured)
+    if valid:
+        msg.measured_speed_mps, msg.measured_yaw_rate_rps = (scale or ReferenceScale()).to_si(
+            st.velocity_measured, st.yaw_rate_measured)
+    msg.odometry_valid = valid
     return msg
 
 
@@ -309,7 +320,7 @@ class LcmBridge(Node):
             self._stats["lcm:robot_state"].malformed += 1
             self._report("lcm:robot_state", f"malformed robot state dropped: {exc}")
             return
-        self.publish("robot/state", state_to_msg(st))
+        self.publish("robot/state", state_to_msg(st, self.core.scale))
 
     # --- output -----------------------------------------------------------------------------
     def step(self) -> Reference:

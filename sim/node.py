@@ -1,9 +1,10 @@
 """The simulator as a process: motor references in, RGB-D frames and ground truth out.
 
-:class:`SimCore` is the whole simulator as a pure step function (dynamics, collisions, render),
+:class:`SimCore` is the whole simulator as a pure step function (dynamics, contacts, render),
 used directly by tests, benchmarks and an in-process lockstep runner. :class:`SimNode` is the thin
 bus adapter: it subscribes ``cmd/motors`` (the references the arbiter sent, as the motor board
-would receive them) and publishes ``camera/rgbd``, ``sim/truth`` and ``clock`` on the sim clock.
+would receive them) and publishes ``camera/rgbd``, ``sim/truth``, ``robot/state`` (what the motor
+board would report, with the wheels' measured motion) and ``clock`` on the sim clock.
 
 Two modes:
 - ``realtime``: steps every 1/15 s of the node's clock (a wall clock live);
@@ -25,7 +26,7 @@ from bus.camera import D455_640x480, Intrinsics, RgbdFrame, frame_to_msg
 from bus.clock import Clock, SimClock, WallClock, nanoseconds
 from bus.geometry import fill_transform, invert_transform, pose2d_from_camera
 from bus.node import Bus, Node, Received
-from sim.collision import footprint_collides, min_clearance_m
+from sim.collision import nearest_obstacle
 from sim.dynamics import RobotState, Sk8oDynamics
 from sim.render import Renderer
 from sim.robot import RobotParams
@@ -36,11 +37,20 @@ log = logging.getLogger("sk8o.sim")
 MODES = ("realtime", "lockstep")
 MAX_REALTIME_STEP_S = 0.5  # after a long stall the robot does not jump; it just resumes
 CONTACT_RELEASE_M = 0.02  # clearance beyond the footprint that ends a contact
+# The motor board's wheel odometry: relative noise of the measured speed and yaw rate (a stalled
+# wheel reads exactly zero), and what it reports besides.
+ODOMETRY_NOISE_FRACTION = 0.01
+SIM_BATTERY_V = 25.2
 
 
 @dataclass(frozen=True)
 class Truth:
-    """Ground truth after one step (world and map frame), and the collision record."""
+    """Ground truth after one step (world and map frame), the contact record and the wheel odometry.
+
+    ``measured_*`` is what the balancing controller measures from the wheels: their speed, which
+    differs from the ground speed by the slip, with a little noise; zero while the robot pushes
+    against an obstacle (the wheels stall).
+    """
 
     stamp_ns: int
     step: int
@@ -51,8 +61,11 @@ class Truth:
     robot_world: tuple[float, float, float]  # x_m, y_m, yaw_rad
     robot_map: tuple[float, float, float]
     in_collision: bool
-    collisions: int  # collision onsets so far
+    contacts: int  # contact onsets so far
     min_clearance_m: float
+    contact_obstacle: str = ""  # "box 'crate'" while in contact, else empty
+    measured_speed_mps: float = 0.0
+    measured_yaw_rate_rps: float = 0.0
 
 
 def _command(motor_cmd: Any) -> tuple[float, float]:
@@ -66,7 +79,7 @@ def _command(motor_cmd: Any) -> tuple[float, float]:
 
 
 class SimCore:
-    """Dynamics + collisions + rendering as one deterministic step."""
+    """Dynamics + contacts + wheel odometry + rendering as one deterministic step."""
 
     def __init__(self, world: World, params: RobotParams | None = None,
                  intrinsics: Intrinsics = D455_640x480, seed: int = 0, start_ns: int = 0) -> None:
@@ -78,8 +91,12 @@ class SimCore:
         self.T_map_world = invert_transform(world.T_world_map())
         self.stamp_ns = int(start_ns)
         self.steps = 0
-        self.collisions = 0
+        self.contacts = 0
         self.in_collision = False
+        self.contact_obstacle = ""
+        # Its own stream: the odometry noise leaves the trajectory of a seed unchanged.
+        self._odometry_rng = np.random.default_rng([int(seed), 0x0D0])
+        self._measured = (0.0, 0.0)
 
     def step(self, motor_cmd: Any, dt_s: float, render: bool = True,
              stamp_ns: int | None = None) -> tuple[RgbdFrame | None, Truth]:
@@ -90,25 +107,44 @@ class SimCore:
         speed, yaw_rate = _command(motor_cmd)
         before = self.dynamics.state
         state = self.dynamics.step(speed, yaw_rate, dt_s)
-        hit = footprint_collides(self.world, state.x, state.y, self.params.radius_m,
-                                 self.params.body_height_m)
+        touched = nearest_obstacle(self.world, state.x, state.y, self.params.body_height_m)
+        hit = touched.clearance_m < self.params.radius_m
         if hit:
             self.dynamics.block(before.x, before.y)
         if hit and not self.in_collision:
-            self.collisions += 1
-            log.info("collision %d at (%.2f, %.2f)", self.collisions, state.x, state.y)
+            self.contacts += 1
+            log.info("contact %d with %s at (%.2f, %.2f) in the world frame", self.contacts, touched.label,
+                     state.x, state.y)
         # Contact lasts until the robot has backed away a little, so pushing against an obstacle
-        # (blocked, creeping forward, blocked again) counts as one collision.
+        # (blocked, creeping forward, blocked again) counts as one contact.
         if hit:
             self.in_collision = True
+            self.contact_obstacle = touched.label
         elif self.in_collision:
             after = self.dynamics.state
-            self.in_collision = min_clearance_m(self.world, after.x, after.y, self.params.body_height_m) < (
-                self.params.radius_m + CONTACT_RELEASE_M)
+            near = nearest_obstacle(self.world, after.x, after.y, self.params.body_height_m)
+            self.in_collision = near.clearance_m < self.params.radius_m + CONTACT_RELEASE_M
+            if not self.in_collision:
+                self.contact_obstacle = ""
+        self._measured = self._measure_wheels()
         self.steps += 1
         self.stamp_ns = int(stamp_ns) if stamp_ns is not None else self.stamp_ns + nanoseconds(dt_s)
         frame = self.render() if render else None
         return frame, self.truth()
+
+    def _measure_wheels(self) -> tuple[float, float]:
+        """(speed_mps, yaw_rate_rps) the motor board measures now: the wheels, not the ground.
+
+        After a blocked step the wheel speed is zero (Sk8oDynamics.block), so a robot pushing against
+        an obstacle measures no motion however hard it is commanded.
+        """
+        s = self.dynamics.state
+        noise = self._odometry_rng.standard_normal(2) * ODOMETRY_NOISE_FRACTION
+        return s.speed_mps * (1.0 + float(noise[0])), s.yaw_rate_rps * (1.0 + float(noise[1]))
+
+    def measured_motion(self) -> tuple[float, float]:
+        """(speed_mps, yaw_rate_rps) the wheels measured in the last step."""
+        return self._measured
 
     def render(self) -> RgbdFrame:
         """The camera frame at the current pose and time (blurred by the body's rotation)."""
@@ -130,9 +166,11 @@ class SimCore:
             T_world_camera=T_world_camera, T_map_camera=T_map_camera,
             robot_world=(state.x, state.y, state.yaw),
             robot_map=(float(T_map_body[0, 3]), float(T_map_body[1, 3]), yaw_map),
-            in_collision=self.in_collision, collisions=self.collisions,
-            min_clearance_m=min_clearance_m(self.world, state.x, state.y, self.params.body_height_m)
-            - self.params.radius_m)
+            in_collision=self.in_collision, contacts=self.contacts,
+            min_clearance_m=nearest_obstacle(self.world, state.x, state.y, self.params.body_height_m).clearance_m
+            - self.params.radius_m,
+            contact_obstacle=self.contact_obstacle if self.in_collision else "",
+            measured_speed_mps=self._measured[0], measured_yaw_rate_rps=self._measured[1])
 
 
 # --- bus messages -----------------------------------------------------------------------------
@@ -154,8 +192,20 @@ def truth_to_msg(truth: Truth):
     msg.speed_mps, msg.yaw_rate_rps = s.speed_mps, s.yaw_rate_rps
     msg.pitch_rad, msg.pitch_rate_rps, msg.roll_rad = s.pitch_rad, s.pitch_rate_rps, s.roll_rad
     msg.in_collision = truth.in_collision
-    msg.collisions = truth.collisions
+    msg.collisions = truth.contacts
     msg.min_clearance_m = truth.min_clearance_m
+    msg.contact_obstacle = truth.contact_obstacle
+    return msg
+
+
+def robot_state_msg(truth: Truth):
+    """sk8o.RobotState as the motor board would report it after this step (odometry always valid)."""
+    from bus_schemas import sk8o_msgs_pb2 as m
+
+    msg = m.RobotState(battery_v=SIM_BATTERY_V, balance_mode="balancing", balancing=True,
+                       measured_speed_mps=truth.measured_speed_mps,
+                       measured_yaw_rate_rps=truth.measured_yaw_rate_rps, odometry_valid=True)
+    msg.timestamp.FromNanoseconds(int(truth.stamp_ns))
     return msg
 
 
@@ -163,7 +213,7 @@ def truth_to_msg(truth: Truth):
 
 
 class SimNode(Node):
-    """``cmd/motors`` -> :class:`SimCore` -> ``camera/rgbd`` + ``sim/truth`` (+ ``clock``)."""
+    """``cmd/motors`` -> :class:`SimCore` -> ``camera/rgbd`` + ``sim/truth`` + ``robot/state`` (+ ``clock``)."""
 
     def __init__(self, world: World, bus: Bus | None = None, clock: Clock | None = None,
                  mode: str = "realtime", params: RobotParams | None = None,
@@ -187,7 +237,7 @@ class SimNode(Node):
         self._cmd: tuple[float, float, int] | None = None  # speed, yaw rate, stamp
         self._cmd_cond = threading.Condition()
         self.subscribe("cmd/motors", self._on_motors)
-        for topic in ("camera/rgbd", "sim/truth", "clock"):
+        for topic in ("camera/rgbd", "sim/truth", "robot/state", "clock"):
             self.publisher(topic)
 
     def _on_motors(self, received: Received) -> None:
@@ -220,6 +270,7 @@ class SimNode(Node):
             frame, truth = self.core.step(self.current_command(), self.period_s)
         self.publish("camera/rgbd", frame_to_msg(frame, source="sim"), stamp_ns=frame.stamp_ns)
         self.publish("sim/truth", truth_to_msg(truth), stamp_ns=truth.stamp_ns)
+        self.publish("robot/state", robot_state_msg(truth), stamp_ns=truth.stamp_ns)
         return truth
 
     def _publish_clock(self) -> None:
@@ -264,7 +315,7 @@ class SimNode(Node):
 
     def stats(self) -> dict:
         out = super().stats()
-        out["sim"] = {"steps": self.core.steps, "collisions": self.core.collisions,
+        out["sim"] = {"steps": self.core.steps, "contacts": self.core.contacts,
                       "stale_commands": self.stale_commands,
                       "lockstep_timeouts": self.lockstep_timeouts}
         return out

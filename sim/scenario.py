@@ -5,6 +5,10 @@ perception pipeline tracks and maps, the executive ticks, the arbiter turns `cmd
 `cmd/motors`, which the simulator applies on the next step. Every message is published on the bus
 (so `sk8o topics`, `echo` and `view` see a live run) and recorded through a tap in publication
 order, so a run is repeatable with a seed and its recording replays tick for tick.
+
+A contact of the robot's footprint with an obstacle is a safety violation: at the first onset the
+runner fails the mission with the obstacle's name, logs an ERROR, latches the arbiter's e-stop (the
+motors get zero from then on) and ends the run ``CONTACT_STOP_S`` later, so the recording shows the stop.
 """
 
 from __future__ import annotations
@@ -17,9 +21,11 @@ from pathlib import Path
 from typing import Callable
 
 import numpy as np
+from foxglove_schemas_protobuf.Log_pb2 import Log
 
 from bus import Bus, BusConfig, Node, SimClock
 from bus.camera import D455_640x480, RgbdFrame, frame_to_msg
+from bus.clock import nanoseconds
 from bus.node import Received
 from bus.recording import McapRecordingWriter
 from bus_schemas import sk8o_msgs_pb2 as m
@@ -30,10 +36,11 @@ from executive.runtime import Executive
 from perception.node import PerceptionConfig
 from perception.pipeline import PerceptionPipeline
 from robot.arbiter import Arbiter
-from sim.node import SimCore, truth_to_msg
+from sim.node import SimCore, Truth, robot_state_msg, truth_to_msg
 from sim.world import load_world
 
 PERIOD_S = 1.0 / 15.0
+CONTACT_STOP_S = 1.0  # the run goes on this long after the first contact, motors zero
 S = m.MissionStatus
 
 
@@ -84,12 +91,21 @@ class Summary:
     time_rate_paused_s: float
     replans: int
     min_clearance_m: float
-    collisions: int
+    contacts: int  # contact onsets of the footprint with an obstacle; any is a failure
+    first_contact_s: float  # sim time of the first onset (nan: none)
+    contact_time_s: float  # total time in contact
+    contact_obstacle: str  # the first contact's obstacle, "box 'crate'" ("" when none)
+    contact_xy: tuple[float, float] | None  # robot position at the first onset, map frame
     pose_source: str
     resolution: str
     recording: str | None = None
     picture: str | None = None
     safety_violations: list[str] = field(default_factory=list)
+
+    @property
+    def collisions(self) -> int:
+        """The former name of ``contacts``."""
+        return self.contacts
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -99,6 +115,20 @@ class Summary:
         return d
 
 
+@dataclass(frozen=True)
+class Contact:
+    """The first contact of a run: when, with what, where (map frame)."""
+
+    t_s: float
+    obstacle: str
+    x_m: float
+    y_m: float
+
+    def describe(self) -> str:
+        return (f"contact with {self.obstacle or 'an obstacle'} at t={self.t_s:.2f} s "
+                f"(x={self.x_m:.2f}, y={self.y_m:.2f} in the map frame)")
+
+
 @dataclass
 class History:
     """What the runner saw, step by step, for the summary and the picture."""
@@ -106,6 +136,8 @@ class History:
     truth_xy: list[tuple[float, float]] = field(default_factory=list)
     estimate_xy: list[tuple[float, float]] = field(default_factory=list)
     paths: list[np.ndarray] = field(default_factory=list)
+    first_contact: Contact | None = None
+    contact_time_s: float = 0.0
 
 
 class ScenarioRunner:
@@ -140,6 +172,8 @@ class ScenarioRunner:
                 node.taps.append(self._record)
         self.exec_out = ExecutivePublisher(self.nodes["executive"])
         self._camera_pub = self.nodes["sim"].publisher("camera/rgbd")
+        for topic in ("sim/truth", "robot/state", "log", "cmd/estop"):
+            self.nodes["sim"].publisher(topic)
 
     # --- plumbing ---------------------------------------------------------------------------------
     def _record(self, topic: str, payload: bytes, stamp_ns: int, seq: int) -> None:
@@ -149,6 +183,35 @@ class ScenarioRunner:
         seq = self.nodes[node].publish(topic, msg, stamp_ns)
         if to_executive:
             self.collector.offer(Received(topic, msg, stamp_ns, seq, node))
+
+    def _on_contact(self, truth: Truth, contacts_before: int, violations: list[str]) -> int | None:
+        """Record a contact onset; the first one fails the mission and stops the motors.
+
+        Returns the sim time (ns) at which the run ends, when this was the first contact.
+        """
+        now = truth.stamp_ns
+        t_s = now / 1e9
+        x, y = truth.robot_map[:2]
+        contact = Contact(t_s, truth.contact_obstacle, x, y)
+        text = contact.describe()
+        violations.append(f"t={t_s:.2f} s: footprint in contact with {contact.obstacle or 'an obstacle'} "
+                          f"at x={x:.2f}, y={y:.2f} (map frame)")
+        line = Log(level=Log.ERROR, message=text, name="sim")
+        line.timestamp.FromNanoseconds(now)
+        self._publish("sim", "log", line, now)
+        if contacts_before > 0:
+            return None
+        self.history.first_contact = contact
+        estop = m.EStop(engaged=True, reason=text, source="sim")
+        estop.timestamp.FromNanoseconds(now)
+        self._publish("sim", "cmd/estop", estop, now)
+        self.arbiter.on_estop(True, text)
+        if not self.executive.finished:
+            self.executive.state = S.FAILED
+            self.executive.reason = text
+            final = self.executive.status(self.collector.take(now))
+            self._publish("executive", "executive/status", final, now)
+        return now + nanoseconds(CONTACT_STOP_S)
 
     # --- the loop ---------------------------------------------------------------------------------
     def run(self) -> Summary:
@@ -163,6 +226,8 @@ class ScenarioRunner:
         tracking_ok = True
         max_steps = int(cfg.max_sim_s / PERIOD_S)
         frame_no = 0
+        contacts = 0
+        stop_ns: int | None = None  # set by the first contact: the run ends then
         for _ in range(max_steps):
             step_wall = time.perf_counter()
             frame, truth = self.sim.step(motor, PERIOD_S)
@@ -176,8 +241,15 @@ class ScenarioRunner:
             if cfg.record_camera_every and frame_no % cfg.record_camera_every == 0:
                 self._camera_pub.publish(frame_to_msg(frame, source="sim"), now)
             self._publish("sim", "sim/truth", truth_to_msg(truth), now)
+            self._publish("sim", "robot/state", robot_state_msg(truth), now, True)
             self.history.truth_xy.append(truth.robot_map[:2])
             min_clearance = min(min_clearance, truth.min_clearance_m)
+            if truth.in_collision:
+                self.history.contact_time_s += PERIOD_S
+            if truth.contacts > contacts:
+                end_ns = self._on_contact(truth, contacts, violations)
+                contacts = truth.contacts
+                stop_ns = end_ns if stop_ns is None else stop_ns
 
             out = self.pipeline.process(frame, truth.T_map_camera)
             if out.floor is not None:
@@ -221,7 +293,9 @@ class ScenarioRunner:
                 self.status_cb(self._status_line(t_s, result.status, out.tracking))
             if cfg.realtime:
                 time.sleep(max(0.0, PERIOD_S - (time.perf_counter() - step_wall)))
-            if self.executive.finished:
+            if stop_ns is not None and now >= stop_ns:
+                break
+            if self.executive.finished and stop_ns is None:
                 break
         if not self.executive.finished:
             self.executive.state = S.FAILED
@@ -246,14 +320,18 @@ class ScenarioRunner:
         goal = ex.ctx.goal()
         dist = math.hypot(goal[0] - xy[-1, 0], goal[1] - xy[-1, 1]) if goal else math.nan
         sim_s = self.clock.now_ns() / 1e9
+        first = self.history.first_contact
         s = Summary(mission=self.mission.name, world=self.world.name, result=S.State.Name(ex.state).lower(),
-                    reason=ex.reason, success=ex.state == S.SUCCEEDED, sim_time_s=sim_s, wall_time_s=wall_s,
+                    reason=ex.reason, success=ex.state == S.SUCCEEDED and self.sim.contacts == 0,
+                    sim_time_s=sim_s, wall_time_s=wall_s,
                     speed_x_realtime=sim_s / wall_s if wall_s > 0 else math.inf, path_length_m=length,
                     distance_to_goal_m=dist, time_tracking_lost_s=lost_s, time_rate_paused_s=paused_s,
                     replans=ex.ctx.counters["replans"], min_clearance_m=min_clearance,
-                    collisions=self.sim.collisions, pose_source=self.cfg.pose_source,
-                    resolution=f"{self.cfg.width}x{self.cfg.height}", recording=self.cfg.record,
-                    safety_violations=violations)
+                    contacts=self.sim.contacts, first_contact_s=first.t_s if first else math.nan,
+                    contact_time_s=self.history.contact_time_s, contact_obstacle=first.obstacle if first else "",
+                    contact_xy=(round(first.x_m, 3), round(first.y_m, 3)) if first else None,
+                    pose_source=self.cfg.pose_source, resolution=f"{self.cfg.width}x{self.cfg.height}",
+                    recording=self.cfg.record, safety_violations=violations)
         return s
 
     def close(self) -> None:

@@ -14,12 +14,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Topics with counts and rates, duration, mission and result, then every decision "
         "with its time (seconds since the recording's first message): node status changes with "
         "their feedback, mission and tracking state changes, replans with their trigger, mapping "
-        "pauses, watchdog and e-stop events. --at T prints the whole tree at that instant with the "
-        "blackboard and the inputs the tick saw. Works on recordings mended by 'sk8o record --recover'.")
+        "pauses, watchdog and e-stop events, and in simulated runs every contact with an obstacle. "
+        "--at T prints the whole tree at that instant with the blackboard and the inputs the tick "
+        "saw. Works on recordings mended by 'sk8o record --recover'.")
     p.add_argument("file", type=Path, help="MCAP recording")
     p.add_argument("--at", type=float, default=None, metavar="T", help="show the tree at T seconds")
     p.add_argument("--kinds", nargs="+", default=None, metavar="KIND",
-                   help="timeline events of these kinds only: node mission tracking replan mapping watchdog estop")
+                   help="timeline events of these kinds only: node mission tracking replan mapping watchdog estop "
+                   "contact")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
 

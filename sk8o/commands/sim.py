@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -37,7 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Run MISSION with the simulated D455 -> SLAM -> floor + mapping -> executive -> "
         "arbiter -> SK8O dynamics, all in this process on the embedded Zenoh bus (peer mode, no "
         "router). Prints a live status line and a summary; writes an MCAP recording and a PNG of "
-        "the run. Exit status 0 only when the mission succeeded.")
+        "the run. Exit status 0 only when the mission succeeded; any contact with an obstacle fails it.")
     p.add_argument("mission", type=Path, help="mission YAML file, e.g. missions/reach_goal.yaml")
     p.add_argument("--world", default=None, help="world name or file (default: the mission's, else lab)")
     p.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
@@ -119,17 +120,29 @@ def _picture(record: Path) -> str | None:
     return str(out)
 
 
+def _contact_text(s) -> str:
+    """`none`, or the first contact: what, when, where (map frame) and how long in contact."""
+    if not s.contacts:
+        return "none"
+    where = f" ({s.contact_xy[0]:.2f}, {s.contact_xy[1]:.2f})" if s.contact_xy else ""
+    more = f", {s.contacts} contacts" if s.contacts > 1 else ""
+    return (f"FAILED: {s.contact_obstacle or 'an obstacle'} at t={s.first_contact_s:.1f} s{where}, "
+            f"{s.contact_time_s:.1f} s in contact{more}")
+
+
 def format_summary(s) -> str:
     verdict = "SUCCEEDED" if s.success else s.result.upper()
+    goal = (f"ends {s.distance_to_goal_m:.2f} m from the goal" if math.isfinite(s.distance_to_goal_m)
+            else "no goal")
     rows = [
         ("mission", f"{s.mission} in world {s.world} ({s.resolution}, pose from {s.pose_source})"),
         ("result", f"{verdict}: {s.reason}"),
         ("time", f"{s.sim_time_s:.1f} s simulated in {s.wall_time_s:.1f} s wall ({s.speed_x_realtime:.1f}x real time)"),
-        ("path driven", f"{s.path_length_m:.2f} m, ends {s.distance_to_goal_m:.2f} m from the goal"),
+        ("path driven", f"{s.path_length_m:.2f} m, {goal}"),
         ("replans", str(s.replans)),
         ("time lost", f"{s.time_tracking_lost_s:.1f} s tracking lost, {s.time_rate_paused_s:.1f} s mapping paused"),
         ("clearance", f"{s.min_clearance_m:.2f} m minimum to any obstacle"),
-        ("collisions", str(s.collisions)),
+        ("contact", _contact_text(s)),
         ("safety", "ok" if not s.safety_violations else f"{len(s.safety_violations)} violations, first: "
                                                          f"{s.safety_violations[0]}"),
     ]

@@ -47,6 +47,19 @@ def test_rerun_of_a_simulated_mission_at_lower_speed_reports_the_first_driving_t
     assert any(d.what == "command" for d in report.first.differences)
 
 
+def test_simulated_motor_board_reports_wheel_odometry_every_step_and_the_executive_sees_it(sim_truth_recording):
+    truths = [r.decode() for r in read_messages(sim_truth_recording, ["sim/truth"])]
+    states = [r.decode() for r in read_messages(sim_truth_recording, ["robot/state"])]
+    assert [s.timestamp.ToNanoseconds() for s in states] == [t.timestamp.ToNanoseconds() for t in truths]
+    assert all(s.odometry_valid and s.balancing and s.battery_v == pytest.approx(25.2) for s in states)
+    driving = [(s.measured_speed_mps, t.speed_mps) for s, t in zip(states, truths) if t.speed_mps > 0.2]
+    assert driving and all(abs(meas - true) < 0.02 for meas, true in driving)
+    trees = [r.decode() for r in read_messages(sim_truth_recording, ["executive/tree"])]
+    assert all("robot/state" in {i.topic for i in snap.inputs} for snap in trees)
+    seen = {i["topic"]: i for i in tree_at(sim_truth_recording, 15.0).inputs}
+    assert seen["robot/state"]["value"].startswith("battery 25.2 V, balancing, wheels ")
+
+
 @pytest.mark.slow
 def test_inspect_at_a_covered_camera_in_simulation_shows_the_tracking_guard(tmp_path):
     path = simulate(tmp_path / "covered.mcap", "slam", 320, 240, covers=[(20.0, 2.0)])

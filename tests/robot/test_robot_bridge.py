@@ -20,7 +20,7 @@ from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t, motion_ref_t, robot_state_t
 from robot.arbiter import ArbiterNode
 from robot.bridge import (BridgeCore, JoystickScale, LcmBridge, LcmChannels, ReferenceScale, ScaleConfigError,
-                          joystick_to_manual)
+                          joystick_to_manual, state_to_msg)
 from tests.conftest import python_env
 from tests.robot.lcm_kit import LcmCollector, check_lcm_loopback, private_lcm_url
 
@@ -117,6 +117,33 @@ def test_joystick_axes_scale_to_manual_limits_and_deadman_is_active():
 
 
 # --- over LCM ------------------------------------------------------------------------------------
+def board_state(velocity_measured: float, yaw_rate_measured: float, odometry_valid: bool = True) -> robot_state_t:
+    st = robot_state_t()
+    st.utime, st.battery_v, st.balancing, st.balance_mode = 5_000_000, 24.6, True, "balancing"
+    st.velocity_measured, st.yaw_rate_measured, st.odometry_valid = velocity_measured, yaw_rate_measured, odometry_valid
+    return st
+
+
+def test_measured_motion_converts_to_si_with_the_motion_reference_factors():
+    msg = state_to_msg(robot_state_t.decode(board_state(4.0, -0.5).encode()))
+    assert msg.odometry_valid
+    assert (msg.measured_speed_mps, msg.measured_yaw_rate_rps) == (pytest.approx(0.125),
+                                                                   pytest.approx(-math.radians(15.0)))
+    custom = ReferenceScale(velocity_ref=10.0, velocity_mps=0.5, yaw_rate_ref=2.0, yaw_rate_dps=45.0)
+    msg = state_to_msg(board_state(10.0, 2.0), custom)
+    assert msg.measured_speed_mps == pytest.approx(0.5)
+    assert msg.measured_yaw_rate_rps == pytest.approx(math.radians(45.0))
+
+
+@pytest.mark.parametrize("velocity, yaw_rate, valid", [(4.0, 0.5, False), (math.nan, 0.5, True),
+                                                       (4.0, math.inf, True)])
+def test_measured_motion_without_valid_odometry_stays_zero(velocity, yaw_rate, valid):
+    msg = state_to_msg(board_state(velocity, yaw_rate, valid))
+    assert not msg.odometry_valid
+    assert (msg.measured_speed_mps, msg.measured_yaw_rate_rps) == (0.0, 0.0)
+    assert msg.balancing and msg.battery_v == pytest.approx(24.6, rel=1e-6)
+
+
 def test_scaled_references_reach_an_independent_subscriber_and_lcm_logger(bus_pair, lcm_url, refs, tmp_path):
     bus_a, bus_b = bus_pair
     log_path = tmp_path / "bridge.lcmlog"
@@ -209,9 +236,7 @@ def test_robot_state_lcm_arrives_on_robot_state(bus_pair, lcm_url):
     board = lcm.LCM(lcm_url)
     try:
         wait_for_match(bridge.publisher("robot/state"))
-        st = robot_state_t()
-        st.utime, st.battery_v, st.balancing, st.balance_mode = 5_000_000, 24.6, True, "balancing"
-        board.publish(CH.robot_state, st.encode())
+        board.publish(CH.robot_state, board_state(-4.0, 1.0).encode())  # backing at 0.125 m/s, turning left
         assert arrived.wait(5.0)
     finally:
         bridge.close()
@@ -219,6 +244,9 @@ def test_robot_state_lcm_arrives_on_robot_state(bus_pair, lcm_url):
     assert got[0].battery_v == pytest.approx(24.6, rel=1e-6)
     assert got[0].balancing and got[0].balance_mode == "balancing"
     assert got[0].timestamp.ToMicroseconds() == 5_000_000
+    assert got[0].odometry_valid
+    assert got[0].measured_speed_mps == pytest.approx(-0.125)
+    assert got[0].measured_yaw_rate_rps == pytest.approx(math.radians(30.0))
 
 
 def test_raw_lcm_bytes_are_recorded_to_mcap(bus, lcm_url, refs, tmp_path):

@@ -49,3 +49,36 @@ def test_types_round_trip_and_reject_foreign_bytes():
     st.balance_mode = "sitting"
     with pytest.raises(ValueError):
         motion_ref_t.decode(st.encode())
+
+
+OLD_ROBOT_STATE_LCM = """package sk8o_lcm;
+struct robot_state_t
+{
+    int64_t utime;
+    float battery_v;
+    boolean balancing;
+    string balance_mode;
+}
+"""
+
+
+def test_robot_state_from_a_board_without_measured_motion_is_refused_not_misread(tmp_path):
+    import importlib.util
+
+    source = tmp_path / "robot_state_t.lcm"
+    source.write_text(OLD_ROBOT_STATE_LCM)
+    subprocess.run([str(lcm_generate.lcm_gen_binary()), "--python", "--ppath", str(tmp_path), str(source)],
+                   check=True, capture_output=True, timeout=30)
+    spec = importlib.util.spec_from_file_location("old_robot_state_t", tmp_path / "sk8o_lcm" / "robot_state_t.py")
+    old = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(old)
+    before = old.robot_state_t()
+    before.utime, before.battery_v, before.balancing, before.balance_mode = 1, 24.0, True, "balancing"
+    with pytest.raises(ValueError):
+        robot_state_t.decode(before.encode())
+    now = robot_state_t()
+    now.velocity_measured, now.yaw_rate_measured, now.odometry_valid = 4.0, -0.5, True
+    with pytest.raises(ValueError):
+        old.robot_state_t.decode(now.encode())
+    back = robot_state_t.decode(now.encode())
+    assert (back.velocity_measured, back.yaw_rate_measured, back.odometry_valid) == (4.0, -0.5, True)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from bus.geometry import ypr_from_rotation
-from sim.collision import footprint_collides, min_clearance_m
+from sim.collision import footprint_collides, min_clearance_m, nearest_obstacle
 from sim.dynamics import Sk8oDynamics
 from sim.robot import RobotParams, RobotParamsError
 from sim.world import load_world
@@ -94,6 +94,21 @@ def test_collision_with_a_box_is_detected():
     assert footprint_collides(world, 4.4 - 0.7 - 0.1, 3.0), "footprint overlaps the desk edge"
     assert not footprint_collides(world, 4.4 - 0.7 - 0.2, 3.0)
     assert min_clearance_m(world, 4.4 - 0.7 - 0.5, 3.0) == pytest.approx(0.5)
+
+
+def test_nearest_obstacle_names_the_wall_box_or_cylinder_and_agrees_with_min_clearance():
+    world = load_world("lab")
+    desk = nearest_obstacle(world, 4.4 - 0.7 - 0.5, 3.0)
+    assert (desk.kind, desk.name, desk.label) == ("box", "island", "box 'island'")
+    assert desk.clearance_m == pytest.approx(0.5)
+    inside = nearest_obstacle(world, 4.4, 3.0)
+    assert inside.name == "island" and inside.clearance_m < 0, "inside the footprint is negative"
+    stool = nearest_obstacle(world, 3.2 + 0.17 + 0.05, 1.3)
+    assert stool.label == "cylinder 'stool_1'" and stool.clearance_m == pytest.approx(0.05)
+    wall = nearest_obstacle(world, 1.0, 0.1)
+    assert wall.label == "wall 'south'" and wall.clearance_m == pytest.approx(0.1)
+    for x, y in [(1.0, 3.0), (3.0, 2.0), (6.0, 4.0)]:
+        assert min_clearance_m(world, x, y) == nearest_obstacle(world, x, y).clearance_m
 
 
 def test_thin_leg_collides_but_table_top_above_the_robot_does_not():

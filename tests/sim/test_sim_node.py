@@ -11,7 +11,7 @@ from bus.camera import D455_640x480
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus.camera import frame_to_msg
-from sim.node import SimCore, SimNode, truth_to_msg
+from sim.node import SimCore, SimNode, robot_state_msg, truth_to_msg
 from sim.world import load_world
 
 SMALL = D455_640x480.scaled(80, 60)
@@ -26,22 +26,55 @@ def test_without_command_the_robot_stays_at_the_map_origin():
     assert truth.robot_map[:2] == pytest.approx((0.0, 0.0), abs=1e-9)
     assert truth.T_map_camera[2, 3] == pytest.approx(0.45, abs=0.01)
     assert frame.stamp_ns == truth.stamp_ns == 15 * round(DT * 1e9)
-    assert truth.collisions == 0 and not truth.in_collision
+    assert truth.contacts == 0 and not truth.in_collision
 
 
-def test_driving_into_a_box_counts_one_collision_and_stops_the_robot():
+def test_driving_into_a_box_counts_one_contact_names_the_box_and_stops_the_robot():
     world = load_world("lab")  # island desk 2.7 m ahead of the start, front face at x = 3.7
     core = SimCore(world, intrinsics=SMALL, seed=1)
     for _ in range(15 * 16):
         _, truth = core.step((0.25, 0.0), DT, render=False)
-    assert truth.collisions == 1, "pushing against the desk is one collision"
-    assert truth.in_collision
+    assert truth.contacts == 1, "pushing against the desk is one contact"
+    assert truth.in_collision and truth.contact_obstacle == "box 'island'"
+    assert m.SimTruth.FromString(truth_to_msg(truth).SerializeToString()).contact_obstacle == "box 'island'"
     assert truth.robot_world[0] < 3.7 - 0.16 + 0.02, "the desk stops the robot"
     assert truth.min_clearance_m < 0.02
     for _ in range(20):
         _, truth = core.step((-0.25, 0.0), DT, render=False)
+    assert not truth.in_collision and truth.contact_obstacle == ""
+    assert truth.contacts == 1
+
+
+def test_wheels_measure_the_commanded_speed_in_free_space_and_zero_while_pushing_a_wall():
+    core = SimCore(load_world("empty"), intrinsics=SMALL, seed=2)  # start (1, 3) facing the wall at x = 6
+    free = []
+    for _ in range(15 * 4):
+        _, truth = core.step((0.25, 0.0), DT, render=False)
+        free.append((truth.measured_speed_mps, truth.state.speed_mps))
     assert not truth.in_collision
-    assert truth.collisions == 1
+    measured, wheel = np.array(free[-15:]).T
+    assert measured == pytest.approx(0.25, abs=0.01), "the last second at full speed"
+    assert measured == pytest.approx(wheel, rel=0.05), "small noise, not a different speed"
+    assert core.measured_motion() == (truth.measured_speed_mps, truth.measured_yaw_rate_rps)
+    pushing = []
+    for _ in range(15 * 20):  # reaches the wall after ~16 s and keeps pushing
+        _, truth = core.step((0.25, 0.0), DT, render=False)
+        pushing.append(truth.measured_speed_mps)
+    assert truth.in_collision and truth.contact_obstacle == "wall 'outer'"
+    assert max(abs(v) for v in pushing[-15:]) < 0.01, "stalled wheels measure (almost) nothing"
+    msg = robot_state_msg(truth)
+    assert msg.odometry_valid and msg.balancing and msg.battery_v == pytest.approx(25.2)
+    assert msg.measured_speed_mps == truth.measured_speed_mps
+    assert msg.timestamp.ToNanoseconds() == truth.stamp_ns
+
+
+def test_the_step_that_hits_an_obstacle_measures_stalled_wheels():
+    core = SimCore(load_world("lab"), intrinsics=SMALL, seed=1)
+    truth = None
+    while truth is None or truth.contacts == 0:
+        _, truth = core.step((0.25, 0.0), DT, render=False)
+        assert truth.stamp_ns < 20e9, "the desk is 2.5 m ahead"
+    assert truth.state.speed_mps == 0.0 and truth.measured_speed_mps == 0.0
 
 
 def test_truth_map_pose_is_the_world_pose_seen_from_the_start():
@@ -90,8 +123,10 @@ def test_lockstep_node_steps_once_per_motor_command_and_publishes_truth(buses):
 
     driver.subscribe("camera/rgbd", on_frame)
     driver.subscribe("sim/truth", lambda r: truths.put(r.msg))
+    states: queue.Queue = queue.Queue()
+    driver.subscribe("robot/state", lambda r: states.put(r.msg))
     try:
-        for publisher in (sim.publisher("camera/rgbd"), sim.publisher("sim/truth"),
+        for publisher in (sim.publisher("camera/rgbd"), sim.publisher("sim/truth"), sim.publisher("robot/state"),
                           driver.publisher("cmd/motors")):
             assert wait_for_match(publisher, TIMEOUT_S)
         last = sim.run_lockstep(45)
@@ -101,6 +136,10 @@ def test_lockstep_node_steps_once_per_motor_command_and_publishes_truth(buses):
         got = [truths.get(timeout=TIMEOUT_S) for _ in range(45)]
         assert [t.step for t in got] == list(range(1, 46))
         assert sim.clock.now_ns() == got[-1].timestamp.ToNanoseconds()
+        reported = [states.get(timeout=TIMEOUT_S) for _ in range(45)]
+        assert all(s.odometry_valid and s.balancing for s in reported)
+        assert [s.timestamp.ToNanoseconds() for s in reported] == [t.timestamp.ToNanoseconds() for t in got]
+        assert reported[-1].measured_speed_mps == pytest.approx(got[-1].speed_mps, rel=0.05)
     finally:
         driver.close()
         sim.close()
