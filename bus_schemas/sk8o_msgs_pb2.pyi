@@ -179,7 +179,7 @@ class FloorPlane(_message.Message):
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., valid: _Optional[bool] = ..., reason: _Optional[str] = ..., normal_camera: _Optional[_Union[Vector3, _Mapping]] = ..., camera_height_m: _Optional[float] = ..., camera_pitch_rad: _Optional[float] = ..., camera_roll_rad: _Optional[float] = ..., r_floor_camera: _Optional[_Union[Quaternion, _Mapping]] = ..., method: _Optional[str] = ...) -> None: ...
 
 class PerceptionControl(_message.Message):
-    __slots__ = ("timestamp", "action", "reason", "requester")
+    __slots__ = ("timestamp", "action", "reason", "requester", "centre_x_m", "centre_y_m", "radius_m")
     class Action(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
         __slots__ = ()
         NONE: _ClassVar[PerceptionControl.Action]
@@ -187,20 +187,28 @@ class PerceptionControl(_message.Message):
         RESUME_MAPPING: _ClassVar[PerceptionControl.Action]
         INIT_FLOOR: _ClassVar[PerceptionControl.Action]
         RESET_MAP: _ClassVar[PerceptionControl.Action]
+        CLEAR_REGION: _ClassVar[PerceptionControl.Action]
     NONE: PerceptionControl.Action
     PAUSE_MAPPING: PerceptionControl.Action
     RESUME_MAPPING: PerceptionControl.Action
     INIT_FLOOR: PerceptionControl.Action
     RESET_MAP: PerceptionControl.Action
+    CLEAR_REGION: PerceptionControl.Action
     TIMESTAMP_FIELD_NUMBER: _ClassVar[int]
     ACTION_FIELD_NUMBER: _ClassVar[int]
     REASON_FIELD_NUMBER: _ClassVar[int]
     REQUESTER_FIELD_NUMBER: _ClassVar[int]
+    CENTRE_X_M_FIELD_NUMBER: _ClassVar[int]
+    CENTRE_Y_M_FIELD_NUMBER: _ClassVar[int]
+    RADIUS_M_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     action: PerceptionControl.Action
     reason: str
     requester: str
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., action: _Optional[_Union[PerceptionControl.Action, str]] = ..., reason: _Optional[str] = ..., requester: _Optional[str] = ...) -> None: ...
+    centre_x_m: float
+    centre_y_m: float
+    radius_m: float
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., action: _Optional[_Union[PerceptionControl.Action, str]] = ..., reason: _Optional[str] = ..., requester: _Optional[str] = ..., centre_x_m: _Optional[float] = ..., centre_y_m: _Optional[float] = ..., radius_m: _Optional[float] = ...) -> None: ...
 
 class PerceptionStatus(_message.Message):
     __slots__ = ("timestamp", "mapping_enabled", "pause_reason", "frames_integrated", "known_cells", "integrate_ms")
@@ -301,16 +309,22 @@ class MotorCommand(_message.Message):
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., mode: _Optional[_Union[MotorCommand.Mode, str]] = ..., reason: _Optional[str] = ..., limited: _Optional[bool] = ...) -> None: ...
 
 class RobotState(_message.Message):
-    __slots__ = ("timestamp", "battery_v", "balance_mode", "balancing")
+    __slots__ = ("timestamp", "battery_v", "balance_mode", "balancing", "measured_speed_mps", "measured_yaw_rate_rps", "odometry_valid")
     TIMESTAMP_FIELD_NUMBER: _ClassVar[int]
     BATTERY_V_FIELD_NUMBER: _ClassVar[int]
     BALANCE_MODE_FIELD_NUMBER: _ClassVar[int]
     BALANCING_FIELD_NUMBER: _ClassVar[int]
+    MEASURED_SPEED_MPS_FIELD_NUMBER: _ClassVar[int]
+    MEASURED_YAW_RATE_RPS_FIELD_NUMBER: _ClassVar[int]
+    ODOMETRY_VALID_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     battery_v: float
     balance_mode: str
     balancing: bool
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., battery_v: _Optional[float] = ..., balance_mode: _Optional[str] = ..., balancing: _Optional[bool] = ...) -> None: ...
+    measured_speed_mps: float
+    measured_yaw_rate_rps: float
+    odometry_valid: bool
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., battery_v: _Optional[float] = ..., balance_mode: _Optional[str] = ..., balancing: _Optional[bool] = ..., measured_speed_mps: _Optional[float] = ..., measured_yaw_rate_rps: _Optional[float] = ..., odometry_valid: _Optional[bool] = ...) -> None: ...
 
 class TreeNode(_message.Message):
     __slots__ = ("id", "parent_id", "name", "kind", "status", "feedback")
@@ -433,7 +447,7 @@ class OperatorCommand(_message.Message):
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., action: _Optional[_Union[OperatorCommand.Action, str]] = ..., goal: _Optional[_Union[Point2, _Mapping]] = ..., reason: _Optional[str] = ..., sender: _Optional[str] = ...) -> None: ...
 
 class SimTruth(_message.Message):
-    __slots__ = ("timestamp", "world", "step", "robot_world", "t_world_camera", "robot_map", "t_map_camera", "speed_mps", "yaw_rate_rps", "pitch_rad", "pitch_rate_rps", "roll_rad", "in_collision", "collisions", "min_clearance_m")
+    __slots__ = ("timestamp", "world", "step", "robot_world", "t_world_camera", "robot_map", "t_map_camera", "speed_mps", "yaw_rate_rps", "pitch_rad", "pitch_rate_rps", "roll_rad", "in_collision", "collisions", "min_clearance_m", "contact_obstacle")
     TIMESTAMP_FIELD_NUMBER: _ClassVar[int]
     WORLD_FIELD_NUMBER: _ClassVar[int]
     STEP_FIELD_NUMBER: _ClassVar[int]
@@ -449,6 +463,7 @@ class SimTruth(_message.Message):
     IN_COLLISION_FIELD_NUMBER: _ClassVar[int]
     COLLISIONS_FIELD_NUMBER: _ClassVar[int]
     MIN_CLEARANCE_M_FIELD_NUMBER: _ClassVar[int]
+    CONTACT_OBSTACLE_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     world: str
     step: int
@@ -464,7 +479,8 @@ class SimTruth(_message.Message):
     in_collision: bool
     collisions: int
     min_clearance_m: float
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., world: _Optional[str] = ..., step: _Optional[int] = ..., robot_world: _Optional[_Union[Pose2D, _Mapping]] = ..., t_world_camera: _Optional[_Union[Transform, _Mapping]] = ..., robot_map: _Optional[_Union[Pose2D, _Mapping]] = ..., t_map_camera: _Optional[_Union[Transform, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., pitch_rad: _Optional[float] = ..., pitch_rate_rps: _Optional[float] = ..., roll_rad: _Optional[float] = ..., in_collision: _Optional[bool] = ..., collisions: _Optional[int] = ..., min_clearance_m: _Optional[float] = ...) -> None: ...
+    contact_obstacle: str
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., world: _Optional[str] = ..., step: _Optional[int] = ..., robot_world: _Optional[_Union[Pose2D, _Mapping]] = ..., t_world_camera: _Optional[_Union[Transform, _Mapping]] = ..., robot_map: _Optional[_Union[Pose2D, _Mapping]] = ..., t_map_camera: _Optional[_Union[Transform, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., pitch_rad: _Optional[float] = ..., pitch_rate_rps: _Optional[float] = ..., roll_rad: _Optional[float] = ..., in_collision: _Optional[bool] = ..., collisions: _Optional[int] = ..., min_clearance_m: _Optional[float] = ..., contact_obstacle: _Optional[str] = ...) -> None: ...
 
 class ClockTick(_message.Message):
     __slots__ = ("now", "rate", "paused")

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from skills.spec import Param
 
-__all__ = ["ALLOW_UNKNOWN", "INFLATION", "MAX_SPEED_MPS", "MAX_YAW_RATE_DPS", "PLANNER", "PLANNERS", "TOLERANCE",
+__all__ = ["ALLOW_UNKNOWN", "CLEARANCE", "COSTMAP_PARAMS", "INFER_GAP", "INFLATION", "ROBOT_RADIUS", "SHADOW_REACH", "MAX_SPEED_MPS", "MAX_YAW_RATE_DPS", "PLANNER", "PLANNERS", "TOLERANCE",
            "goal_param"]
 
 MAX_SPEED_MPS = 0.25
@@ -25,8 +25,21 @@ def goal_param(doc: str) -> Param:
 
 PLANNER = Param("planner", "str", default="bfs", choices=PLANNERS,
                  doc="grid search: 8-connected BFS (thesis) or A*")
-INFLATION = Param("inflation_cells", "int", unit="cells", default=2, min=0, max=10,
-                   doc="occupied cells grow by this many cells each side (2 -> 5x5, >= 20 cm clearance)")
+INFLATION = Param("inflation_cells", "int", unit="cells", min=0, max=10,
+                   doc="thesis-style square inflation by this many cells each side (2 -> 5x5) instead of "
+                       "the footprint's radius + clearance; omitted: footprint")
+ROBOT_RADIUS = Param("robot_radius_m", "float", unit="m", default=0.16, min=0.05, max=1.0,
+                     doc="footprint radius (SK8O is 0.32 m wide)")
+CLEARANCE = Param("clearance_m", "float", unit="m", default=0.05, min=0.0, max=0.5,
+                  doc="kept beyond the footprint from every occupied cell")
+INFER_GAP = Param("infer_gap_m", "float", unit="m", default=1.0, min=0.0, max=5.0,
+                  doc="an unseen gap narrower than this between occupied cells counts as wall until seen "
+                      "through (0: off)")
+SHADOW_REACH = Param("shadow_reach_m", "float", unit="m", default=0.5, min=0.0, max=3.0,
+                     doc="unknown cells this near an obstacle (its unseen ends and back) are avoided when "
+                         "possible")
+COSTMAP_PARAMS = (INFLATION, ROBOT_RADIUS, CLEARANCE, INFER_GAP, SHADOW_REACH)
+"""The footprint and unseen-space rules (skills.planning.costmap); plan, replan and follow_carrot share them."""
 ALLOW_UNKNOWN = Param("allow_unknown", "bool", default=True,
                           doc="search known-free cells first, then retry over unknown cells too")
 TOLERANCE = Param("tolerance_m", "float", unit="m", default=0.15, min=0.02, max=2.0,

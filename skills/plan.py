@@ -5,7 +5,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from skills.base import Skill
-from skills.params import ALLOW_UNKNOWN, INFLATION, PLANNER, goal_param
+from skills.params import ALLOW_UNKNOWN, COSTMAP_PARAMS, PLANNER, goal_param
 from skills.planning_step import plan_once
 from skills.spec import behaviour_for, register_skill
 
@@ -14,7 +14,7 @@ SPEC = register_skill(
     params=[
         goal_param("goal in the map frame; omitted: the blackboard goal (see set_goal)"),
         PLANNER,
-        INFLATION,
+        *COSTMAP_PARAMS,
         ALLOW_UNKNOWN,
     ],
     doc="Plan from the current pose to the goal on the inflated grid, write the path to the blackboard and "

@@ -11,13 +11,15 @@ from typing import Any
 
 import numpy as np
 
-from bus.gridmap import OCCUPIED, GridGeometry, OutsideGridError, classify
+from bus.gridmap import GridGeometry, OutsideGridError
 from skills.context import ExecutiveContext
 from skills.inputs import GridView
-from skills.planning import PlanningError, inflate, plan_path, plan_to_msg
+from skills.planning import PlanningError, plan_path, plan_to_msg
+from skills.planning.costmap import CLEARANCE_M, ROBOT_RADIUS_M, Costmap, CostmapConfig, build_costmap
 
 # Cells of the path this close to the robot are not checked for blockage: the robot stands there, and
-# its own inflated neighbourhood may touch a wall it is driving along.
+# its own inflated neighbourhood may touch a wall it is driving along. (The follower's free-distance
+# limit checks that stretch against the footprint itself.)
 _IGNORE_NEAR_ROBOT_M = 0.3
 
 
@@ -54,24 +56,42 @@ def remaining_length_m(pose: tuple[float, float, float], path_xy: np.ndarray) ->
     return float(np.linalg.norm(np.diff(pts[i:], axis=0), axis=1).sum())
 
 
-_mask_cache: dict[tuple[int, int, int], np.ndarray] = {}
+def costmap_config(params: dict[str, Any]) -> CostmapConfig:
+    """The costmap rules a skill's parameters ask for (skills.params.COSTMAP_PARAMS)."""
+    cells = params.get("inflation_cells")
+    return CostmapConfig(robot_radius_m=float(params.get("robot_radius_m", ROBOT_RADIUS_M)),
+                         clearance_m=float(params.get("clearance_m", CLEARANCE_M)),
+                         inflation_cells=None if cells is None else int(cells),
+                         infer_gap_m=float(params.get("infer_gap_m", 1.0)),
+                         shadow_reach_m=float(params.get("shadow_reach_m", 0.5)))
 
 
-def blocked_mask(grid: GridView, params: dict[str, Any]) -> np.ndarray:
-    """Inflated obstacles of a grid, computed once per grid message and inflation."""
-    cells = int(params.get("inflation_cells", 2))
-    key = (id(grid.log_odds), grid.seq, cells)
-    mask = _mask_cache.get(key)
-    if mask is None:
-        _mask_cache.clear()  # only the newest grid matters
-        mask = inflate(classify(grid.log_odds) == OCCUPIED, cells)
-        _mask_cache[key] = mask
-    return mask
+def marked_obstacles(ctx: ExecutiveContext) -> np.ndarray:
+    """Map points the executive itself marked occupied (where the robot stalled)."""
+    return np.asarray(ctx.blackboard.get("marked_obstacles", []), dtype=float).reshape(-1, 2)
 
 
-def path_blocked(grid: GridView, path_xy: np.ndarray, params: dict[str, Any],
+def costmap_for(ctx: ExecutiveContext, grid: GridView, params: dict[str, Any]) -> Costmap:
+    """The costmap of ``grid``, built once per grid message, rule set and set of marks.
+
+    Kept in the context, not the module: two executives (a live one and a rerun) never share it.
+    """
+    config = costmap_config(params)
+    marks = marked_obstacles(ctx)
+    grid_key = (id(grid.log_odds), grid.seq)
+    if ctx.cache.get("costmap_grid") != grid_key:
+        ctx.cache["costmap_grid"] = grid_key
+        ctx.cache["costmaps"] = {}  # only the newest grid matters
+    costmaps: dict = ctx.cache["costmaps"]
+    key = (config, marks.tobytes())
+    if key not in costmaps:
+        costmaps[key] = build_costmap(grid.log_odds, grid.geometry, config, marks)
+    return costmaps[key]
+
+
+def path_blocked(ctx: ExecutiveContext, grid: GridView, path_xy: np.ndarray, params: dict[str, Any],
                  pose: tuple[float, float, float] | None = None) -> bool:
-    """True when the path crosses an inflated obstacle of ``grid`` (ahead of the robot)."""
+    """True when the path crosses an inflated (or inferred) obstacle of ``grid`` ahead of the robot."""
     pts = sample_path(path_xy, grid.geometry.cell_size_m / 2)
     if pose is not None:
         pts = pts[np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1]) > _IGNORE_NEAR_ROBOT_M]
@@ -79,7 +99,7 @@ def path_blocked(grid: GridView, path_xy: np.ndarray, params: dict[str, Any],
         return False
     rows, cols = grid.geometry.cell_of(pts[:, 0], pts[:, 1])
     inside = grid.geometry.contains(rows, cols)
-    mask = blocked_mask(grid, params)
+    mask = costmap_for(ctx, grid, params).blocked
     return bool(mask[rows[inside], cols[inside]].any())
 
 
@@ -153,14 +173,15 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
     if grid is None:
         return False, "no map yet"
     try:
+        costmap = costmap_for(ctx, grid, params)
         widths, geometry = cover_points(grid.geometry, [pose[:2], goal])
         log_odds = np.pad(grid.log_odds, widths, constant_values=0.0)  # unknown beyond the map
-        blocked = np.pad(blocked_mask(grid, params), widths, constant_values=False)
+        blocked = np.pad(costmap.blocked, widths, constant_values=False)
+        shadow = np.pad(costmap.shadow, widths, constant_values=False)
         rows, cols = planning_window(log_odds, geometry, [pose[:2], goal])
-        log_odds, blocked, geometry = log_odds[rows, cols], blocked[rows, cols], crop(geometry, rows, cols)
-        result = plan_path(log_odds, geometry, pose[:2], goal, blocked=blocked,
-                           planner=params.get("planner", "bfs"),
-                           inflation_cells=int(params.get("inflation_cells", 2)),
+        log_odds, geometry = log_odds[rows, cols], crop(geometry, rows, cols)
+        result = plan_path(log_odds, geometry, pose[:2], goal, blocked=blocked[rows, cols],
+                           avoid=shadow[rows, cols], planner=params.get("planner", "bfs"),
                            allow_unknown=bool(params.get("allow_unknown", True)))
     except (OutsideGridError, PlanningError) as exc:
         return False, f"cannot plan: {exc}"
@@ -170,7 +191,7 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
         ctx.publish_path(msg)
         return False, f"no path to ({goal[0]:.2f}, {goal[1]:.2f}): {result.reason}"
     old = ctx.blackboard.get("path")
-    if keep_unless_shorter_by_m is not None and old is not None and not path_blocked(grid, old, params, pose):
+    if keep_unless_shorter_by_m is not None and old is not None and not path_blocked(ctx, grid, old, params, pose):
         old_left = remaining_length_m(pose, old)
         if result.length_m > old_left - keep_unless_shorter_by_m:
             return True, f"kept path ({old_left:.2f} m left; new {result.length_m:.2f} m not shorter by " \
@@ -187,4 +208,4 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
     return True, f"path {plan_id}: {result.length_m:.2f} m via {result.pass_used} ({result.planner})"
 
 
-__all__ = ["distance_to_path", "path_blocked", "plan_once", "remaining_length_m", "sample_path"]
+__all__ = ["costmap_for", "costmap_config", "distance_to_path", "marked_obstacles", "path_blocked", "plan_once", "remaining_length_m", "sample_path"]

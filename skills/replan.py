@@ -5,7 +5,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from skills.base import Skill
-from skills.params import ALLOW_UNKNOWN, INFLATION, PLANNER, goal_param
+from skills.params import ALLOW_UNKNOWN, COSTMAP_PARAMS, PLANNER, goal_param
 from skills.planning_step import path_blocked, plan_once, distance_to_path
 from skills.spec import Param, behaviour_for, register_skill
 
@@ -20,7 +20,7 @@ SPEC = register_skill(
         Param("stray_distance_m", "float", unit="m", default=0.5, min=0.05, max=5.0,
               doc="plan at once when the robot is farther than this from the path"),
         PLANNER,
-        INFLATION,
+        *COSTMAP_PARAMS,
         ALLOW_UNKNOWN,
     ],
     doc="Policy around plan: plans every period_s, and at once when the path is blocked in a new grid or "
@@ -56,7 +56,7 @@ class Replan(Skill):
             trigger = "initial"
         elif goal != self._goal:
             trigger = "goal_changed"
-        elif grid is not None and grid.seq != self._last_grid_seq and path_blocked(grid, path, self.params, pose):
+        elif grid is not None and grid.seq != self._last_grid_seq and path_blocked(ctx, grid, path, self.params, pose):
             trigger = "blocked"
         elif pose is not None and distance_to_path(pose, path) > self.params["stray_distance_m"]:
             trigger = "strayed"

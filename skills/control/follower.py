@@ -10,17 +10,28 @@ Regulated pure pursuit (Nav2's RPP): look-ahead grows with speed, the command fo
 pure-pursuit arc to the carrot, speed drops on tight curvature and near the goal, and a large
 heading error turns the robot on the spot first.
 
+Both laws share two rules that keep the camera ahead of the wheels (docs/navigation.md):
+- **turn in place**: when the heading error to the carrot exceeds ``turn_in_place_rad`` the robot
+  stops and turns on the spot until the error is below ``turn_resume_rad``, so it faces (and its
+  camera sees) where it is about to drive instead of sweeping an arc into unseen space;
+- **free-distance limit**: given how far along the path the footprint stays on cells seen free
+  (:func:`skills.control.free_space.free_ahead`), forward speed is capped so the robot stops
+  ``stop_margin_m`` short of the first cell that is not, within ``braking_time_s``; stopped there,
+  it turns to look at that cell.
+
 Both stop with a zero command once the robot is within the goal tolerance of the path's end.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from bus.geometry import wrap_angle
+from skills.control.free_space import FreeAhead
 from skills.control.path import PathError, Polyline
 
 LAWS = ("thesis", "rpp")
@@ -55,7 +66,14 @@ class FollowerParams:
     max_lookahead_m: float = 0.6
     regulated_min_radius_m: float = 0.9
     min_regulated_speed_mps: float = 0.05
-    rotate_to_heading_rad: float = math.radians(60.0)
+    # Both laws: turn on the spot above this heading error, drive again below the resume angle.
+    turn_in_place_rad: float = math.radians(40.0)
+    turn_resume_rad: float = math.radians(15.0)
+    # Free-distance limit: speed <= (free distance - stop margin) / braking time.
+    braking_time_s: float = 1.0
+    stop_margin_m: float = 0.05
+    # Stopped before unseen cells: turn to look at them while they are more than this off the heading.
+    look_tolerance_rad: float = math.radians(10.0)
     # How far ahead of the last progress the nearest-point search may jump (m); keeps a loop or
     # a path that passes near itself from skipping ahead.
     progress_window_m: float = 1.0
@@ -65,7 +83,8 @@ class FollowerParams:
             raise FollowerError(f"law must be one of {LAWS}, got {self.law!r}")
         positive = ("lookahead_m", "max_speed_mps", "max_yaw_rate_rps", "heading_gain_per_s",
                     "heading_stop_rad", "goal_tolerance_m", "lookahead_time_s", "min_lookahead_m",
-                    "max_lookahead_m", "regulated_min_radius_m", "progress_window_m")
+                    "max_lookahead_m", "regulated_min_radius_m", "progress_window_m", "turn_in_place_rad",
+                    "braking_time_s", "look_tolerance_rad")
         for name in positive:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -74,6 +93,10 @@ class FollowerParams:
             raise FollowerError(f"smoothing_tau_s must be >= 0, got {self.smoothing_tau_s}")
         if self.min_lookahead_m > self.max_lookahead_m:
             raise FollowerError("min_lookahead_m must not exceed max_lookahead_m")
+        if not 0.0 <= self.turn_resume_rad <= self.turn_in_place_rad:
+            raise FollowerError("turn_resume_rad must lie between 0 and turn_in_place_rad")
+        if not (math.isfinite(self.stop_margin_m) and self.stop_margin_m >= 0):
+            raise FollowerError(f"stop_margin_m must be >= 0, got {self.stop_margin_m}")
 
 
 @dataclass(frozen=True)
@@ -87,6 +110,10 @@ class Command:
     cross_track_m: float  # signed, positive when the robot is left of the path
     done: bool
     heading_error_rad: float = 0.0
+    # Why the speed is what it is: "" (the law), "turning in place", "looking", "limited by free space".
+    mode: str = ""
+    speed_limit_mps: float = math.inf
+    free: FreeAhead | None = None
 
 
 class CarrotFollower:
@@ -105,10 +132,20 @@ class CarrotFollower:
         self._yaw_rate_rps = 0.0
         self._done = False
         self._fresh = True
+        self._turning = False
+
+    @property
+    def progress_m(self) -> float:
+        """Arc length along the current path up to the robot's projection."""
+        return self._s_m
 
     def update(self, pose_xy_yaw: tuple[float, float, float], path_xy: np.ndarray,
-               dt_s: float) -> Command:
-        """Command for the robot at ``pose_xy_yaw`` (map frame) following ``path_xy`` (N, 2)."""
+               dt_s: float, free_space: Callable[[Polyline, float], FreeAhead] | None = None) -> Command:
+        """Command for the robot at ``pose_xy_yaw`` (map frame) following ``path_xy`` (N, 2).
+
+        ``free_space(path, s_m)`` says how far beyond arc length ``s_m`` (the robot's progress) the
+        footprint stays on seen-free cells; None drives without that limit.
+        """
         x, y, yaw = (float(v) for v in pose_xy_yaw)
         if not all(math.isfinite(v) for v in (x, y, yaw)):
             raise FollowerError(f"pose must be finite, got {pose_xy_yaw}")
@@ -133,17 +170,34 @@ class CarrotFollower:
             return Command(0.0, 0.0, (float(path.end[0]), float(path.end[1])), 0.0,
                            projection.cross_track_m, True)
 
+        free = free_space(path, self._s_m) if free_space is not None else None
         lookahead_m = self._lookahead_m()
         carrot = self._carrot(path, here, lookahead_m, near_end)
         heading_error = float(wrap_angle(math.atan2(carrot[1] - y, carrot[0] - x) - yaw))
-        if p.law == "thesis":
-            speed, yaw_rate = self._thesis_law(heading_error)
+        mode = ""
+        if abs(heading_error) > p.turn_in_place_rad or (self._turning and abs(heading_error) > p.turn_resume_rad):
+            self._turning = True
+            mode = "turning in place"
+            speed, yaw_rate = 0.0, self._turn_rate(heading_error)
         else:
-            speed, yaw_rate = self._rpp_law(here, yaw, carrot, heading_error)
+            self._turning = False
+            if p.law == "thesis":
+                speed, yaw_rate = self._thesis_law(heading_error)
+            else:
+                speed, yaw_rate = self._rpp_law(here, yaw, carrot, heading_error)
         speed = min(speed, self._approach_limit(to_end_m if near_end else remaining_m))
+        limit = self._free_space_limit(free)
+        if limit <= 0.0 and free is not None and free.blocked_xy is not None and not self._turning:
+            look_error = float(wrap_angle(math.atan2(free.blocked_xy[1] - y, free.blocked_xy[0] - x) - yaw))
+            if abs(look_error) > p.look_tolerance_rad:
+                mode = "looking"
+                yaw_rate = self._turn_rate(look_error)
         speed, yaw_rate = self._smooth(speed, yaw_rate, dt_s)
+        if speed > limit:  # a hard cap after the filter: the filter must not carry the robot on
+            speed = self._speed_mps = limit
+            mode = mode or "limited by free space"
         return Command(speed, yaw_rate, (float(carrot[0]), float(carrot[1])), remaining_m,
-                       projection.cross_track_m, False, heading_error)
+                       projection.cross_track_m, False, heading_error, mode, limit, free)
 
     # --- internals -----------------------------------------------------------------------
 
@@ -180,6 +234,18 @@ class CarrotFollower:
         # Further than the look-ahead from the path: aim a look-ahead beyond the nearest point.
         return path.point_at(self._s_m + lookahead_m)
 
+    def _turn_rate(self, heading_error: float) -> float:
+        p = self.params
+        return float(np.clip(p.heading_gain_per_s * heading_error, -p.max_yaw_rate_rps, p.max_yaw_rate_rps))
+
+    def _free_space_limit(self, free: FreeAhead | None) -> float:
+        """Highest forward speed that still stops before the first cell not seen free."""
+        if free is None or free.blocked_xy is None:
+            return math.inf
+        p = self.params
+        room_m = free.distance_m - p.stop_margin_m
+        return max(0.0, room_m / p.braking_time_s) if room_m > 0.005 else 0.0
+
     def _thesis_law(self, heading_error: float) -> tuple[float, float]:
         p = self.params
         yaw_rate = float(np.clip(p.heading_gain_per_s * heading_error,
@@ -192,8 +258,6 @@ class CarrotFollower:
     def _rpp_law(self, here: np.ndarray, yaw: float, carrot: np.ndarray,
                  heading_error: float) -> tuple[float, float]:
         p = self.params
-        if abs(heading_error) > p.rotate_to_heading_rad:
-            return 0.0, math.copysign(p.max_yaw_rate_rps, heading_error)
         rel = carrot - here
         dist_sq = float(rel @ rel)
         if dist_sq < 1e-12:

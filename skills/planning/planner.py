@@ -10,7 +10,7 @@ from scipy import ndimage
 
 from bus.gridmap import FREE, OCCUPIED, GridGeometry, classify
 from skills.planning.inflation import clearance_cost, inflate
-from skills.planning.result import PlanningError, PlanResult
+from skills.planning.result import PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PlanningError, PlanResult
 from skills.planning.search import plan_astar, plan_bfs
 from skills.planning.smoothing import prune_path
 
@@ -38,13 +38,31 @@ def snap_to_free(blocked: np.ndarray, rc: tuple[int, int], tolerance_cells: floa
     return (int(near_r[lr, lc]) + r0, int(near_c[lr, lc]) + c0)
 
 
+def _prune_mask(result: PlanResult, blocked: np.ndarray, known_free: np.ndarray | None,
+                avoid: np.ndarray | None) -> np.ndarray:
+    """Cells a shortcut may not touch: those the pass that found the route kept out of.
+
+    A route found over known-free cells stays on them when pruned, and one that kept out of the
+    unseen shadows stays out of them; a shortcut may not cut a corner the search went round.
+    """
+    mask = blocked.copy()
+    if result.pass_used == PASS_KNOWN_FREE and known_free is not None:
+        mask |= ~known_free
+    elif result.pass_used == PASS_AVOIDING_SHADOWS and avoid is not None:
+        mask |= avoid
+    for rc in (result.cells[0], result.cells[-1]):
+        mask[int(rc[0]), int(rc[1])] = False
+    return mask
+
+
 def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
               start_xy: tuple[float, float], goal_xy: tuple[float, float], *,
               planner: str = "bfs", inflation_m: float = 0.2, inflation_cells: int | None = None,
               inflation_shape: str = "square", snap_tolerance_m: float = 0.3,
               use_known_free: bool = True, allow_unknown: bool = True, prune: bool = True,
               clearance_reach_m: float = 0.5, clearance_weight: float = 2.0,
-              blocked: np.ndarray | None = None) -> PlanResult:
+              blocked: np.ndarray | None = None, avoid: np.ndarray | None = None,
+              avoid_cost: float = 3.0) -> PlanResult:
     """Path from ``start_xy`` to ``goal_xy`` (map metres) through the inflated grid.
 
     Obstacles (``classify`` OCCUPIED) grow by ``inflation_cells`` if given, else by
@@ -54,7 +72,9 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
     free cell within ``snap_tolerance_m`` or the request fails with that reason. A point outside
     the grid raises :class:`bus.gridmap.OutsideGridError`. ``planner`` is "bfs" (thesis, fewest
     moves) or "astar" (octile length plus clearance cost). ``path_xy`` holds the pruned
-    waypoints (cell centres); ``cells`` the full cell path.
+    waypoints (cell centres); ``cells`` the full cell path. ``avoid`` (the unseen shadows of a
+    :class:`skills.planning.costmap.Costmap`) is kept out of when a route exists without it; A*
+    also charges ``avoid_cost`` per move into such a cell when it cannot.
     """
     if planner not in PLANNERS:
         raise PlanningError(f"planner must be one of {PLANNERS}, got {planner!r}")
@@ -71,6 +91,8 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
         blocked = inflate(classes == OCCUPIED, radius_cells, inflation_shape)
     elif blocked.shape != geometry.shape:
         raise PlanningError(f"blocked shape {blocked.shape} != geometry shape {geometry.shape}")
+    if avoid is not None and avoid.shape != geometry.shape:
+        raise PlanningError(f"avoid shape {avoid.shape} != geometry shape {geometry.shape}")
     known_free = (classes == FREE) if use_known_free or not allow_unknown else None
 
     tolerance_cells = snap_tolerance_m / geometry.cell_size_m
@@ -84,19 +106,22 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
 
     if planner == "bfs":
         result = plan_bfs(blocked, known_free, snapped["start"], snapped["goal"],
-                          allow_unknown=allow_unknown)
+                          allow_unknown=allow_unknown, avoid=avoid)
     else:
         cost = clearance_cost(blocked, geometry.cell_size_m, reach_m=clearance_reach_m,
                               weight=clearance_weight)
+        if avoid is not None:
+            cost = cost + avoid_cost * avoid
         result = plan_astar(blocked, known_free, snapped["start"], snapped["goal"], cell_cost=cost,
-                            allow_unknown=allow_unknown)
+                            allow_unknown=allow_unknown, avoid=avoid)
 
     notes = [f"{name} moved from {tuple(rc)} to {snapped[name]} out of an inflated obstacle"
              for name, rc in (("start", start_rc), ("goal", goal_rc)) if snapped[name] != rc]
     reason = "; ".join(([result.reason] if result.reason else []) + notes)
     if not result.ok:
         return replace(result, reason=reason)
-    waypoints = prune_path(blocked, result.cells) if prune else result.cells
+    waypoints = prune_path(_prune_mask(result, blocked, known_free, avoid), result.cells) if prune \
+        else result.cells
     x, y = geometry.centre_of(waypoints[:, 0], waypoints[:, 1])
     path_xy = np.stack([x, y], axis=1)
     return replace(result, reason=reason, path_xy=path_xy,

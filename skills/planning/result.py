@@ -6,9 +6,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-# Which pass of the two-pass search found the path (thesis: known-free first, then not-obstacle).
+# Which pass of the search found the path (thesis: known-free first, then not-obstacle).
 PASS_KNOWN_FREE = "known_free"
 PASS_NOT_OBSTACLE = "not_obstacle"
+# Between the two: not an obstacle and clear of the unseen shadows of obstacles (skills.planning.costmap).
+PASS_AVOIDING_SHADOWS = "avoiding_shadows"
 
 
 class PlanningError(ValueError):

@@ -15,7 +15,8 @@ from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
 from bus.gridmap import OutsideGridError
 from skills.planning.graph import STEP_CELLS, GridGraph, build_grid_graph, walk_predecessors
-from skills.planning.result import PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, PlanningError, PlanResult
+from skills.planning.result import (PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, PlanningError,
+                                    PlanResult)
 
 
 def _check_request(blocked: np.ndarray, known_free: np.ndarray | None,
@@ -40,8 +41,13 @@ def path_length_cells(cells: np.ndarray) -> float:
 
 
 def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
-            start_rc: tuple[int, int], goal_rc: tuple[int, int], allow_unknown: bool = True):
-    """(name, passable mask) for each pass, in order. Start and goal count as known free."""
+            start_rc: tuple[int, int], goal_rc: tuple[int, int], allow_unknown: bool = True,
+            avoid: np.ndarray | None = None):
+    """(name, passable mask) for each pass, in order. Start and goal count as known free.
+
+    ``avoid`` (the unseen shadows of obstacles) adds a pass between the known-free and the
+    not-obstacle one that keeps out of those cells.
+    """
     not_blocked = ~blocked.astype(bool)
     if known_free is not None:
         first = not_blocked & known_free.astype(bool)
@@ -50,6 +56,13 @@ def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
         yield PASS_KNOWN_FREE, first
         if not allow_unknown:
             return
+    if avoid is not None and avoid.shape != blocked.shape:
+        raise PlanningError(f"avoid mask shape {avoid.shape} != blocked shape {blocked.shape}")
+    if avoid is not None and (avoid & not_blocked).any():
+        clear = not_blocked & ~avoid.astype(bool)
+        clear[start_rc] = True
+        clear[goal_rc] = True
+        yield PASS_AVOIDING_SHADOWS, clear
     yield PASS_NOT_OBSTACLE, not_blocked
 
 
@@ -87,12 +100,13 @@ def _unreachable(planner: str, known_free: np.ndarray | None, start_rc, goal_rc,
 
 def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
              start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
-             allow_unknown: bool = True) -> PlanResult:
+             allow_unknown: bool = True, avoid: np.ndarray | None = None) -> PlanResult:
     """Thesis BFS: fewest 8-connected moves, known-free cells first, then any unblocked cell.
 
     ``blocked`` is the inflated obstacle mask; ``known_free`` the cells the map has seen free
-    (None skips the first pass); ``allow_unknown=False`` skips the second. The result's
-    ``pass_used`` says which pass found the route.
+    (None skips the first pass); ``allow_unknown=False`` skips the others; ``avoid`` marks unknown
+    cells to keep out of when a route exists without them. The result's ``pass_used`` says which
+    pass found the route.
     """
     start_rc = (int(start_rc[0]), int(start_rc[1]))
     goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
@@ -100,7 +114,7 @@ def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
     failure = _blocked_endpoint(blocked, start_rc, goal_rc, "bfs")
     if failure is not None:
         return failure
-    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown):
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid):
         graph = build_grid_graph(passable)
         start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
         _, predecessors = breadth_first_order(graph.graph, start_node, directed=True,
@@ -149,7 +163,8 @@ def _bounded_dijkstra(weighted: csr_array, start_node: int, goal_node: int,
 
 def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
                start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
-               cell_cost: np.ndarray | None = None, allow_unknown: bool = True) -> PlanResult:
+               cell_cost: np.ndarray | None = None, allow_unknown: bool = True,
+               avoid: np.ndarray | None = None) -> PlanResult:
     """Least-cost 8-connected path with octile move lengths and an optional per-cell cost.
 
     ``cell_cost`` (>= 0, e.g. from :func:`skills.planning.inflation.clearance_cost`) makes the
@@ -169,7 +184,7 @@ def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
     if failure is not None:
         return failure
     lower_bound = octile_cells(start_rc, goal_rc)
-    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown):
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid):
         graph = build_grid_graph(passable)
         start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
         predecessors = _bounded_dijkstra(_weighted(graph, cell_cost), start_node, goal_node,

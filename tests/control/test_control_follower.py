@@ -50,12 +50,12 @@ def test_robot_facing_away_turns_on_the_spot_at_the_yaw_rate_limit():
     assert cmd.yaw_rate_rps == pytest.approx(-params.max_yaw_rate_rps)
 
 
-def test_speed_falls_as_heading_error_grows():
+def test_speed_falls_as_heading_error_grows_below_the_turn_in_place_angle():
     params = FollowerParams(smoothing_tau_s=0.0)
     speeds = [CarrotFollower(params).update((1.0, 0.0, math.radians(a)), STRAIGHT, DT_S).speed_mps
-              for a in (0.0, 20.0, 45.0, 80.0)]
+              for a in (0.0, 15.0, 25.0, 38.0)]
     assert speeds[0] == pytest.approx(params.max_speed_mps)
-    assert all(a > b for a, b in zip(speeds, speeds[1:]))
+    assert all(a > b > 0.0 for a, b in zip(speeds, speeds[1:]))
 
 
 def test_references_rise_with_a_one_third_second_first_order_lag():

@@ -1,0 +1,150 @@
+"""What the robot may drive through: the footprint-inflated grid, inferred walls and unseen shadows.
+
+One :class:`Costmap` is built per grid message and shared by the planner, the blockage check and the
+follower's free-distance limit, so all three agree on the same rules (docs/navigation.md):
+
+- **blocked**: cells whose centre is nearer than the footprint radius plus the clearance margin (plus
+  half a cell, for where inside its cell an obstacle may stand) to an occupied cell. A path of cell
+  centres outside ``blocked`` keeps ``radius + margin`` from every occupied cell.
+- **inferred walls**: unknown cells on a straight gap shorter than ``infer_gap_m`` between two
+  occupied cells (directional morphological closings, applied to unknown cells only). A wall seen on both sides of an
+  unseen stretch is assumed to go on; the gap counts as occupied until the camera sees through it.
+  Cells seen free are never inferred, so an open door that was seen stays open.
+- **shadow**: unknown cells within ``shadow_reach_m`` of an occupied cell - the unseen ends and backs of
+  obstacles. The planner avoids them when it can and charges them when it cannot.
+- **distances** from every cell to the nearest occupied cell and to the nearest cell not seen free,
+  for the footprint checks of the free-distance limit.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from scipy import ndimage
+
+from bus.gridmap import FREE, OCCUPIED, UNKNOWN, GridGeometry, classify
+from skills.planning.result import PlanningError
+
+ROBOT_RADIUS_M = 0.16
+"""SK8O is 0.32 m wide: its footprint is a 0.16 m circle about the wheel axle's midpoint."""
+CLEARANCE_M = 0.05
+"""Margin kept beyond the footprint from any occupied cell."""
+
+
+@dataclass(frozen=True)
+class CostmapConfig:
+    """Footprint and the rules for unseen space. Defaults: SK8O's footprint, 10 cm cells."""
+
+    robot_radius_m: float = ROBOT_RADIUS_M
+    clearance_m: float = CLEARANCE_M
+    inflation_cells: int | None = None  # overrides the footprint-derived radius (thesis: 2, square)
+    infer_gap_m: float = 1.0
+    shadow_reach_m: float = 0.5
+
+    def __post_init__(self) -> None:
+        for name in ("robot_radius_m", "clearance_m", "infer_gap_m", "shadow_reach_m"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0):
+                raise PlanningError(f"{name} must be a finite number >= 0, got {value}")
+        if self.inflation_cells is not None and self.inflation_cells < 0:
+            raise PlanningError(f"inflation_cells must be >= 0, got {self.inflation_cells}")
+
+    def inflation_radius_cells(self, cell_size_m: float) -> float:
+        """Blocked radius around an occupied cell's centre, in cells (Euclidean)."""
+        if self.inflation_cells is not None:
+            return float(self.inflation_cells)
+        return (self.robot_radius_m + self.clearance_m) / cell_size_m + 0.5
+
+
+@dataclass(frozen=True, eq=False)
+class Costmap:
+    """The planning and driving view of one grid (see the module docstring for each layer)."""
+
+    geometry: GridGeometry
+    classes: np.ndarray  # FREE / OCCUPIED / UNKNOWN per cell
+    occupied: np.ndarray  # seen occupied, plus marked (stall) cells
+    inferred: np.ndarray  # unknown cells inferred to be wall
+    blocked: np.ndarray  # inflated occupied + inferred: the footprint's centre may not enter
+    shadow: np.ndarray  # unknown, not blocked, near an occupied cell
+    occupied_distance_m: np.ndarray  # cell centre -> nearest occupied or inferred cell centre
+    unseen_distance_m: np.ndarray  # cell centre -> nearest cell centre that is not seen free
+    config: CostmapConfig
+
+    @property
+    def known_free(self) -> np.ndarray:
+        return (self.classes == FREE) & ~self.blocked
+
+
+def line_element(length_cells: int, angle_rad: float) -> np.ndarray:
+    """Boolean structuring element: a digital line of ``length_cells`` through the middle."""
+    half = length_cells // 2
+    t = np.linspace(-half, half, 4 * length_cells + 1)
+    rows = np.rint(t * np.sin(angle_rad)).astype(int) + half
+    cols = np.rint(t * np.cos(angle_rad)).astype(int) + half
+    element = np.zeros((2 * half + 1, 2 * half + 1), dtype=bool)
+    element[rows, cols] = True
+    return element
+
+
+INFER_DIRECTIONS = 8  # line closings every 22.5 degrees
+
+
+def infer_walls(classes: np.ndarray, gap_cells: float) -> np.ndarray:
+    """Unknown cells on a straight gap shorter than ``gap_cells`` between two occupied cells.
+
+    The union of morphological closings of the occupied cells with lines in eight directions: a
+    line can bridge an unseen stretch of a thin wall, which a disc cannot (it slips round the
+    ends). Only unknown cells are ever inferred.
+    """
+    occupied = classes == OCCUPIED
+    length = int(np.floor(gap_cells)) + 1
+    if length < 3 or not occupied.any():
+        return np.zeros(classes.shape, dtype=bool)
+    pad = length
+    padded = np.pad(occupied.astype(np.uint8), pad)  # nothing beyond the grid is taken for wall
+    closed = np.zeros(padded.shape, dtype=np.uint8)
+    for k in range(INFER_DIRECTIONS):
+        element = line_element(length, k * np.pi / INFER_DIRECTIONS).astype(np.uint8)
+        closed |= cv2.morphologyEx(padded, cv2.MORPH_CLOSE, element)  # OpenCV: ~30x scipy's closing
+    return closed[pad:-pad, pad:-pad].astype(bool) & (classes == UNKNOWN)
+
+
+def build_costmap(log_odds: np.ndarray, geometry: GridGeometry, config: CostmapConfig | None = None,
+                  marked_xy: np.ndarray | None = None) -> Costmap:
+    """All layers of one grid. ``marked_xy`` (N, 2) are map points to treat as occupied (a stall)."""
+    config = config or CostmapConfig()
+    if log_odds.shape != geometry.shape:
+        raise PlanningError(f"grid shape {log_odds.shape} != geometry shape {geometry.shape}")
+    c = geometry.cell_size_m
+    classes = classify(log_odds)
+    if marked_xy is not None and len(marked_xy):
+        pts = np.asarray(marked_xy, dtype=float).reshape(-1, 2)
+        rows, cols = geometry.cell_of(pts[:, 0], pts[:, 1])
+        inside = geometry.contains(rows, cols)
+        classes = classes.copy()
+        classes[rows[inside], cols[inside]] = OCCUPIED
+    occupied = classes == OCCUPIED
+    inferred = infer_walls(classes, config.infer_gap_m / c)
+    solid = occupied | inferred
+    if solid.any():
+        occupied_distance_m = ndimage.distance_transform_edt(~solid) * c
+    else:
+        occupied_distance_m = np.full(classes.shape, np.inf)
+    if config.inflation_cells is not None:
+        # The thesis' square inflation (5 x 5 block for 2 cells), kept for missions that ask for it.
+        size = 2 * config.inflation_cells + 1
+        blocked = ndimage.maximum_filter(solid, size=size, mode="constant", cval=False)
+    else:
+        blocked = occupied_distance_m <= config.inflation_radius_cells(c) * c + 1e-9
+    seen_free = classes == FREE
+    unseen_distance_m = ndimage.distance_transform_edt(seen_free) * c if (~seen_free).any() else \
+        np.full(classes.shape, np.inf)
+    shadow = (classes == UNKNOWN) & ~blocked & (occupied_distance_m <= config.shadow_reach_m + 1e-9)
+    return Costmap(geometry, classes, occupied, inferred, blocked, shadow, occupied_distance_m,
+                   unseen_distance_m, config)
+
+
+__all__ = ["CLEARANCE_M", "ROBOT_RADIUS_M", "Costmap", "CostmapConfig", "build_costmap", "infer_walls",
+           "line_element"]
