@@ -112,3 +112,71 @@ class Guard(py_trees.composites.Composite):
                     c.stop(Status.INVALID)
             self.stop(new_status)
         yield self
+
+
+class Recovery(py_trees.composites.Composite):
+    """Nav2's RecoveryNode: the child, and between its failed attempts the recovery branch.
+
+    Ticks the child; SUCCESS when it succeeds. When it fails and fewer than ``attempts`` have been
+    made, the child is halted (zero command), the recovery branch runs to its end - whatever it
+    returns, so a recovery action that cannot help (no trail to back up along) does not end the
+    mission - and then the child starts afresh. After the last failed attempt: FAILURE, with the
+    child's failed skills left as they are, so the mission's reason is the child's own.
+    """
+
+    def __init__(self, name: str, child: py_trees.behaviour.Behaviour,
+                 recovery: py_trees.behaviour.Behaviour, attempts: int) -> None:
+        super().__init__(name=name, children=[child, recovery])
+        self.attempts = int(attempts)
+        self.failures = 0
+        self._recovering = False
+
+    def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
+        child, recovery = self.children
+        if self.status != Status.RUNNING:
+            for c in self.children:
+                if c.status != Status.INVALID:
+                    c.stop(Status.INVALID)
+            self.failures = 0
+            self._recovering = False
+            self.initialise()
+        new_status = Status.RUNNING
+        if not self._recovering:
+            self.current_child = child
+            for node in child.tick():
+                yield node
+            if child.status == Status.FAILURE:
+                self.failures += 1
+                reason = _failed_leaf_text(child)
+                if self.failures >= self.attempts:
+                    self.feedback_message = f"gave up after {self.failures} attempts: {reason}"
+                    new_status = Status.FAILURE
+                else:
+                    self.feedback_message = f"attempt {self.failures} of {self.attempts} failed ({reason}); recovering"
+                    self._recovering = True
+                    child.stop(Status.INVALID)
+            else:
+                new_status = child.status
+                self.feedback_message = child.feedback_message
+        if self._recovering:
+            self.current_child = recovery
+            for node in recovery.tick():
+                yield node
+            if recovery.status != Status.RUNNING:
+                self._recovering = False
+                recovery.stop(Status.INVALID)
+                self.feedback_message = f"recovered after attempt {self.failures}; trying again"
+        self.status = new_status
+        if new_status != Status.RUNNING:
+            for c in self.children:
+                if c.status == Status.RUNNING:
+                    c.stop(Status.INVALID)
+            self.stop(new_status)  # a composite's stop keeps finished children's statuses
+        yield self
+
+
+def _failed_leaf_text(root: py_trees.behaviour.Behaviour) -> str:
+    for b in root.iterate():
+        if not b.children and b.status == Status.FAILURE:
+            return f"{b.name}: {b.feedback_message or 'failed'}"
+    return f"{root.name} failed"

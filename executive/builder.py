@@ -6,7 +6,7 @@ import py_trees
 from py_trees.common import ParallelPolicy
 
 import skills  # noqa: F401 - importing the package attaches every skill's behaviour class
-from executive.behaviours import ClockTimeout, Guard, Rate
+from executive.behaviours import ClockTimeout, Guard, Rate, Recovery
 from skills.context import ExecutiveContext
 from executive.mission.model import NodeSpec
 from skills.spec import SKILLS
@@ -53,6 +53,8 @@ def _build(spec: NodeSpec, ctx: ExecutiveContext) -> py_trees.behaviour.Behaviou
     elif spec.kind == "rate":
         period_s = p.get("period_s") or 1.0 / float(p["frequency_hz"])
         b = Rate(name, kids[0], ctx, float(period_s))
+    elif spec.kind == "recovery":
+        b = Recovery(name, kids[0], kids[1], int(p.get("attempts", 3)))
     elif spec.kind in ("guard", "while"):
         b = Guard(name, kids[0], kids[1])
     elif spec.kind == "invert":

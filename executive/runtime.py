@@ -81,6 +81,7 @@ class Executive:
         ctx.current_skill = None
         for c in snapshot.commands:
             self._apply_command(c.msg)
+        ctx.observe_motion()
         if self.state == S.RUNNING:
             try:
                 self.root.tick_once()

@@ -8,6 +8,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from executive.mission.kinds import KINDS
 from executive.mission.model import Mission, NodeSpec
 
 __all__ = ["GraphvizMissing", "GraphvizFailed", "format_params", "render_tree", "to_dot", "write_png"]
@@ -58,8 +59,9 @@ def _label(node: NodeSpec) -> str:
 
 
 def _slot_names(node: NodeSpec) -> list[str]:
-    if node.kind in ("guard", "while"):
-        return ["condition: ", ""]
+    kind = KINDS.get(node.kind) if node.category == "decorator" else None
+    if kind is not None and len(kind.slots) == len(node.children) > 1:
+        return ["" if slot == "child" else f"{slot}: " for slot in kind.slots]
     return [""] * len(node.children)
 
 

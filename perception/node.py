@@ -8,11 +8,12 @@ reads): it is what the tests drive. ``PerceptionNode`` is the thin bus adapter a
 - publishes ``map/grid`` (foxglove.Grid, log-odds) every ``publish_period_s`` of the node's clock,
   ``perception/floor`` when the floor estimate changes, ``perception/status`` with each grid;
 - obeys ``perception/control``: PAUSE_MAPPING / RESUME_MAPPING (with a reason), INIT_FLOOR
-  (re-estimate the floor from the next frames), RESET_MAP.
+  (re-estimate the floor from the next frames), RESET_MAP, CLEAR_REGION (forget a disc of cells).
 """
 
 from __future__ import annotations
 
+import math
 import threading
 from dataclasses import dataclass, field
 
@@ -21,6 +22,7 @@ import numpy as np
 from bus.camera import RgbdFrame
 from bus.geometry import quaternion_from_rotation, transform_from_msg
 from bus.gridmap import UNKNOWN, classify, grid_to_msg
+from bus_schemas import sk8o_msgs_pb2 as m
 from perception.floor import FloorAverager, FloorConfig, FloorEstimate, FloorNotFoundError
 from perception.mapping import Mapper, MapperConfig
 from perception.sources import frame_from_msg
@@ -56,6 +58,9 @@ class PerceptionCounters:
     floor_failures: int = 0
 
 
+MAX_CLEAR_RADIUS_M = 5.0  # clear_local_map forgets the robot's surroundings, never the whole map
+
+
 class PerceptionCore:
     """Floor initialisation, mapping control and integration, driven by plain calls."""
 
@@ -85,6 +90,25 @@ class PerceptionCore:
 
     def reset_map(self) -> None:
         self.mapper = Mapper(self.config.mapper, floor=self.floor)
+
+    def clear_region(self, x_m: float, y_m: float, radius_m: float) -> int:
+        """Forget the cells within ``radius_m`` of a map point; returns how many were known."""
+        return self.mapper.grid.clear_disc(x_m, y_m, radius_m)
+
+    def apply_control(self, msg) -> None:
+        """One ``perception/control`` request (the one switch the node and the pipeline share)."""
+        a, actions = msg.action, m.PerceptionControl
+        if a == actions.PAUSE_MAPPING:
+            self.pause(msg.reason)
+        elif a == actions.RESUME_MAPPING:
+            self.resume()
+        elif a == actions.INIT_FLOOR:
+            self.request_floor_init()
+        elif a == actions.RESET_MAP:
+            self.reset_map()
+        elif a == actions.CLEAR_REGION and all(math.isfinite(v) for v in (msg.centre_x_m, msg.centre_y_m,
+                                                                           msg.radius_m)):
+            self.clear_region(msg.centre_x_m, msg.centre_y_m, min(max(msg.radius_m, 0.0), MAX_CLEAR_RADIUS_M))
 
     # --- data ------------------------------------------------------------------------------------
     def on_frame(self, frame: RgbdFrame, T_map_camera: np.ndarray | None, pose_stamp_ns: int | None = None) -> str:
@@ -128,7 +152,6 @@ class PerceptionCore:
         return grid_to_msg(self.mapper.log_odds(), self.mapper.geometry, stamp_ns)
 
     def floor_message(self, stamp_ns: int):
-        from bus_schemas import sk8o_msgs_pb2 as m
 
         msg = m.FloorPlane()
         msg.timestamp.FromNanoseconds(int(stamp_ns))
@@ -148,7 +171,6 @@ class PerceptionCore:
         return msg
 
     def status_message(self, stamp_ns: int):
-        from bus_schemas import sk8o_msgs_pb2 as m
 
         msg = m.PerceptionStatus()
         msg.timestamp.FromNanoseconds(int(stamp_ns))
@@ -177,7 +199,6 @@ class PerceptionNode:
     """Bus adapter of :class:`PerceptionCore` (see the module docstring for topics)."""
 
     def __init__(self, node, config: PerceptionConfig | None = None) -> None:
-        from bus_schemas import sk8o_msgs_pb2 as m
 
         self.node = node
         self.core = PerceptionCore(config)
@@ -191,7 +212,6 @@ class PerceptionNode:
         self._last_seq = -1
         node.subscribe("camera/rgbd", self._on_frame)
         node.subscribe(self.core.config.pose_topic, self._on_pose)
-        self._actions = m.PerceptionControl
         node.subscribe("perception/control", self._on_control)
         node.every(self.core.config.poll_period_s, self.poll, name="integrate")
         node.every(self.core.config.publish_period_s, self.publish_grid, name="publish_grid")
@@ -205,16 +225,8 @@ class PerceptionNode:
         self.pose_arrived.set()
 
     def _on_control(self, received) -> None:
-        action = received.msg.action
         with self._lock:
-            if action == self._actions.PAUSE_MAPPING:
-                self.core.pause(received.msg.reason)
-            elif action == self._actions.RESUME_MAPPING:
-                self.core.resume()
-            elif action == self._actions.INIT_FLOOR:
-                self.core.request_floor_init()
-            elif action == self._actions.RESET_MAP:
-                self.core.reset_map()
+            self.core.apply_control(received.msg)
         self.control_applied.set()
 
     def poll(self) -> bool:

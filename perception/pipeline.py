@@ -65,15 +65,7 @@ class PerceptionPipeline:
         self._last_state: int | None = None
 
     def control(self, msg: m.PerceptionControl) -> None:
-        a = msg.action
-        if a == m.PerceptionControl.PAUSE_MAPPING:
-            self.core.pause(msg.reason)
-        elif a == m.PerceptionControl.RESUME_MAPPING:
-            self.core.resume()
-        elif a == m.PerceptionControl.INIT_FLOOR:
-            self.core.request_floor_init()
-        elif a == m.PerceptionControl.RESET_MAP:
-            self.core.reset_map()
+        self.core.apply_control(msg)
 
     def process(self, frame: RgbdFrame, T_map_camera_truth: np.ndarray | None = None) -> FrameOutputs:
         stamp = frame.stamp_ns

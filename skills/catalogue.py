@@ -14,6 +14,9 @@ from skills import (  # noqa: F401 - imported for their registration
     wait,
     set_goal,
     log,
+    back_up,
+    rotate_in_place,
+    clear_local_map,
 )
 from skills.params import MAX_SPEED_MPS, MAX_YAW_RATE_DPS, PLANNERS
 from skills.spec import SkillSpec

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from bus_schemas import sk8o_msgs_pb2 as m
+from skills.control.motion import MotionMemory
 from skills.inputs import InputSnapshot
 
 
@@ -81,6 +82,13 @@ class ExecutiveContext:
         self.out = TickOutputs()
         self.counters: dict[str, int] = {"replans": 0, "rate_pauses": 0, "tracking_stops": 0}
         self.current_skill = None  # the skill being ticked (set by skills.base.Skill.tick)
+        self.motion = MotionMemory()  # trail and dead-reckoned pose, updated before every tick
+        self.cache: dict[str, Any] = {}  # per-grid derived data (the costmap) shared by skills
+
+    def observe_motion(self) -> None:
+        """Feed this tick's pose, tracking and odometry to the motion memory (before the tree ticks)."""
+        i = self.inputs
+        self.motion.observe(i.now_ns, i.robot_xy_yaw(), i.tracked(), i.odometry())
 
     @property
     def now_ns(self) -> int:

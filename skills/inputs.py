@@ -15,6 +15,7 @@ import numpy as np
 from bus.gridmap import FREE, OCCUPIED, GridGeometry, classify
 from bus.node import Received
 from bus_schemas import sk8o_msgs_pb2 as m
+from skills.control.motion import Odometry
 
 
 
@@ -57,6 +58,26 @@ class InputSnapshot:
     def perception(self) -> m.PerceptionStatus | None:
         r = self.latest.get("perception/status")
         return r.msg if r else None
+
+    @property
+    def robot_state(self) -> m.RobotState | None:
+        r = self.latest.get("robot/state")
+        return r.msg if r else None
+
+    def odometry(self) -> Odometry | None:
+        """Measured motion from the motor board, when it reports it (``odometry_valid``)."""
+        r = self.latest.get("robot/state")
+        if r is None or not getattr(r.msg, "odometry_valid", False):
+            return None
+        return Odometry(float(r.msg.measured_speed_mps), float(r.msg.measured_yaw_rate_rps),
+                        r.msg.timestamp.ToNanoseconds() or r.stamp_ns)
+
+    def tracked(self, stale_after_s: float = 0.3) -> bool:
+        """Tracking good and the pose fresh: the condition for driving (docs/architecture.md, Safety)."""
+        tracking = self.tracking
+        if tracking is None or tracking.state not in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED):
+            return False
+        return 0.0 <= self.pose_age_s() <= stale_after_s
 
     def pose_age_s(self) -> float:
         """Age of the newest pose by its data timestamp (inf when there is none)."""

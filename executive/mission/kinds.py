@@ -82,6 +82,13 @@ _KIND_LIST = [
                     doc="or: tick the child at most once per period"),),
              ("child",), "Tick a child at most at a given rate; between ticks it keeps its last status.",
              check=_check_rate),
+    KindSpec("recovery", "decorator",
+             (Param("attempts", "int", default=3, min=1, max=100,
+                    doc="tick the child at most this many times in all; FAILURE with the child's reason after "
+                        "the last"),),
+             ("child", "recovery"),
+             "Nav2's recovery node: tick the child; when it fails and attempts remain, run the recovery "
+             "branch to its end (whatever it returns), then start the child afresh."),
     KindSpec("guard", "decorator", (), ("condition", "child"),
              "Tick the condition every tick, before the child; the moment it is not SUCCESS the running "
              "child is halted and the guard returns the condition's status."),

@@ -77,6 +77,18 @@ class GrowingGrid:
             self._layers[name] = (padded, fill)
         return True
 
+    def clear_disc(self, x_m: float, y_m: float, radius_m: float) -> int:
+        """Every layer back to its unseen value within ``radius_m`` of a map point; known cells cleared."""
+        g = self.geometry
+        rows, cols = np.ogrid[0:g.height, 0:g.width]
+        cx, cy = g.centre_of(rows, cols)
+        disc = (cx - x_m) ** 2 + (cy - y_m) ** 2 <= radius_m ** 2
+        known = 0
+        for array, fill in self._layers.values():
+            known = max(known, int(np.count_nonzero(disc & (array != fill))))
+            array[disc] = fill
+        return known
+
     def window_slice(self, bins: FrameBins) -> tuple[slice, slice]:
         h, w = bins.band_points.shape
         return slice(bins.row0, bins.row0 + h), slice(bins.col0, bins.col0 + w)
@@ -149,6 +161,9 @@ class LogOddsConfig:
     clear_margin_sigmas: float = 2.0  # rays stop this many depth-noise sigmas short of their end
     depth_sigma_k_per_m: float = 0.005  # D455: sigma = k * range^2 (2 % at 4 m)
     stop_above: float | None = None  # cells already this certain also stop rays (None: only this frame's hits)
+    # The D455 measures nothing nearer than 0.4 m: a cell seen occupied that is now this close to the
+    # camera is not cleared by rays passing over it (its depth is invalid, not free). 0.4 m + a cell.
+    blind_range_m: float = 0.5
     smear_ratio: float = 0.5  # drop hits with < this fraction of a neighbour's points along the ray (0: off)
 
 
@@ -158,7 +173,9 @@ class LogOddsGrid(GrowingGrid):
     A cell with at least ``min_points`` in-band points this frame gets a hit proportional to its
     point count; every other cell that a ray from the camera crossed before the frame's first hit
     gets one miss. A cell hit this frame is never missed in the same frame, so a thin leg is
-    not erased by the rays that graze it. Before that, cells that only hold the depth-noise spill
+    not erased by the rays that graze it, and a cell with evidence of an obstacle inside the camera's
+    blind range (``blind_range_m``) is not missed at all: being too close to see it is no evidence it
+    went away. Before that, cells that only hold the depth-noise spill
     of a neighbouring surface are dropped (``smear_ratio``), and every ray stops
     ``clear_margin_sigmas`` noise sigmas short of its end point.
     """
@@ -180,6 +197,12 @@ class LogOddsGrid(GrowingGrid):
         delta = np.where(hit, np.minimum(points * np.float32(c.hit_logodds / c.points_per_hit),
                                          np.float32(c.max_hit_logodds)), np.float32(0.0))
         delta[free & ~hit] = c.miss_logodds
+        if c.blind_range_m > 0:
+            rows_i, cols_i = np.ogrid[0:window.shape[0], 0:window.shape[1]]
+            cell = bins.window.cell_size_m
+            r0, c0 = bins.camera_rc
+            near = ((rows_i + 0.5 - r0) ** 2 + (cols_i + 0.5 - c0) ** 2) * cell * cell < c.blind_range_m ** 2
+            delta[near & (window > 0) & (delta < 0)] = 0.0  # remembered, not cleared, in the blind zone
         window += delta
         np.clip(window, c.clamp_min, c.clamp_max, out=window)
         return {"rays": float(len(rays)), "free_cells": float(free.sum()), "hit_cells": float(hit.sum())}

@@ -51,7 +51,7 @@ def _guarded_by(mission: Mission, node: NodeSpec) -> set[str]:
 def test_reach_goal_maps_while_stationary_before_driving_under_the_guards() -> None:
     mission = load_mission(MISSIONS_DIR / "reach_goal.yaml")
     steps = [child.kind for child in mission.tree.children]
-    assert steps.index("initialise_floor_plane") < steps.index("map_while_stationary") < steps.index("guard")
+    assert steps.index("initialise_floor_plane") < steps.index("map_while_stationary") < steps.index("recovery")
     (mapping,) = _find(mission, "map_while_stationary")
     assert mapping.params["duration_s"] == 7.5
     (replan,) = _find(mission, "replan")
@@ -65,6 +65,11 @@ def test_reach_goal_maps_while_stationary_before_driving_under_the_guards() -> N
     (drive,) = _find(mission, "parallel")
     assert drive.params["policy"] == "success_on_one"
     assert {replan.line, follow.line} <= {n.line for n in drive.walk()}
+    # the drive is retried with recovery actions between attempts
+    (recovery,) = _find(mission, "recovery")
+    drive_attempt, recover = recovery.children
+    assert drive.line in {n.line for n in drive_attempt.walk()}
+    assert {"back_up", "clear_local_map"} <= {n.kind for n in recover.walk()}
 
 
 def test_skill_defaults_are_filled_in_and_ints_become_floats() -> None:

@@ -107,3 +107,19 @@ def test_depth_noise_spill_next_to_a_wall_is_not_a_hit() -> None:
     kept = suppress_range_smear(points, (5.5, 0.5), 0.5)
     assert kept[5, 10] == 800.0 and kept[2, 12] == 300.0 and kept[6, 10] == 700.0
     assert kept[5, 9] == 0.0 and kept[5, 11] == 0.0
+
+
+def test_an_obstacle_inside_the_cameras_minimum_range_is_remembered_not_cleared() -> None:
+    grid = LogOddsGrid(GEOMETRY)
+    grid.integrate(bins_with({(5, 4): 500.0}))  # a box seen 0.35 m ahead of the camera (cell col 0.5)
+    assert grid.log_odds()[5, 4] > 0
+    for _ in range(10):  # now too close: its depth is invalid and rays to the wall beyond pass over it
+        grid.integrate(bins_with({}, seen=[(5, 15)]))
+    assert grid.log_odds()[5, 4] == pytest.approx(1.7)
+    assert grid.log_odds()[5, 10] == pytest.approx(LOGODDS_MIN)  # beyond the blind range: cleared
+
+
+def test_free_cells_inside_the_blind_range_are_still_cleared() -> None:
+    grid = LogOddsGrid(GEOMETRY)
+    grid.integrate(bins_with({}, seen=[(5, 15)]))
+    assert grid.log_odds()[5, 2] == pytest.approx(-0.41)
