@@ -1,13 +1,17 @@
 # yaml-language-server: $schema=./mission.schema.json
-# The thesis' scenario: align with the floor, map while standing still, then drive to the goal,
-# replanning every 1.5 s (and at once when the path is blocked) while following the carrot.
-# Stop on tracking loss guards the whole drive (zero command at once). Pause on excessive yaw/pitch
-# rate guards replanning: while the camera turns too fast, mapping is paused and replanning held,
-# but the carrot keeps steering along the current path, as in the thesis (control runs
-# independently of planning).
+# The thesis' scenario, with recovery: align with the floor, map while standing still, then drive to the
+# goal, replanning every 1.5 s (and at once when the path is blocked) while following the carrot.
+# follow_carrot looks before it drives (turns in place on a large heading error, never drives its
+# footprint onto cells not seen free) and fails on a stall. Stop on tracking loss guards the drive (zero
+# command at once). Pause on excessive yaw/pitch rate guards replanning: while the camera turns too fast,
+# mapping is paused and replanning held, but the carrot keeps steering along the current path.
+# When the drive fails (no progress, stall, tracking not back in time, a path that vanished), recovery
+# backs up along the trail just driven (on wheel odometry if tracking is lost), forgets the map close
+# by, waits for a fresh map and tries again - like Nav2's default navigator. A goal that cannot be
+# reached fails with the planner's "no path" after the last attempt.
 mission:
   name: reach_goal
-  description: Initialise the floor, map for 7.5 s standing still, then plan and drive to the goal.
+  description: Initialise the floor, map for 7.5 s standing still, then plan and drive to the goal, recovering.
   world: lab                      # sim/worlds/lab.yaml: the thesis-like 8 x 6 m lab
 
 parameters:
@@ -21,8 +25,32 @@ parameters:
     min: 0.0
     max: 0.25
     doc: forward speed at zero heading error
+  attempts:
+    type: int
+    default: 3
+    min: 1
+    max: 20
+    doc: drives tried in all, with recovery between them
+  pause_yaw_rate_dps:
+    type: float
+    default: 45.0
+    min: 1.0
+    max: 360.0
+    doc: yaw rate above which mapping pauses and replanning is held (SLAM blurs)
   replan_period_s: 1.5
   mapping_duration_s: 7.5
+
+subtrees:
+  recover:
+    description: Nav2-style recovery between drive attempts; each action may fail without ending the recovery.
+    tree:
+      sequence:
+        name: recover
+        children:
+          - force_success: {child: {back_up: {distance_m: 0.3}}}
+          - force_success: {child: {clear_local_map: {radius_m: 0.8}}}
+          - wait: {duration_s: 2.0}
+          - force_success: {child: {rotate_in_place: {towards: goal}}}
 
 tree:
   sequence:
@@ -31,29 +59,37 @@ tree:
       - initialise_floor_plane: {timeout_s: 10.0}
       - map_while_stationary: {duration_s: $mapping_duration_s}
       - set_goal: {goal: $goal}
-      - plan: {planner: bfs}
-      - guard:
-          name: stop on tracking loss
-          condition:
-            stop_on_tracking_loss: {stale_after_s: 0.3, relocalise_timeout_s: 10.0}
+      - recovery:
+          name: drive with recovery
+          attempts: $attempts
           child:
-            parallel:
-              name: drive to goal
-              policy: success_on_one
+            sequence:
+              name: plan and drive
               children:
+                - plan: {planner: bfs}
                 - guard:
-                    name: pause on excessive rate
+                    name: stop on tracking loss
                     condition:
-                      pause_on_excessive_rate: {max_yaw_rate_dps: 45.0, max_pitch_rate_dps: 30.0}
+                      stop_on_tracking_loss: {stale_after_s: 0.3, relocalise_timeout_s: 5.0}
                     child:
-                      replan: {period_s: $replan_period_s, margin_m: 0.3}
-                - sequence:
-                    name: follow until reached
-                    children:
-                      - follow_carrot:
-                          lookahead_m: 0.5
-                          max_speed_mps: $max_speed_mps
-                          max_yaw_rate_dps: 30.0
-                          tolerance_m: 0.15
-                      - goal_reached: {tolerance_m: 0.15}
+                      parallel:
+                        name: drive to goal
+                        policy: success_on_one
+                        children:
+                          - guard:
+                              name: pause on excessive rate
+                              condition:
+                                pause_on_excessive_rate: {max_yaw_rate_dps: $pause_yaw_rate_dps, max_pitch_rate_dps: 30.0}
+                              child:
+                                replan: {period_s: $replan_period_s, margin_m: 0.3}
+                          - sequence:
+                              name: follow until reached
+                              children:
+                                - follow_carrot:
+                                    lookahead_m: 0.5
+                                    max_speed_mps: $max_speed_mps
+                                    max_yaw_rate_dps: 30.0
+                                    tolerance_m: 0.15
+                                - goal_reached: {tolerance_m: 0.15}
+          recovery: recover
       - log: {message: goal reached}
