@@ -47,7 +47,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                       help="as fast as possible, every step in order (default)")
     mode.add_argument("--realtime", action="store_true", help="pace the simulation to the wall clock")
     p.add_argument("--record", type=Path, default=None, metavar="FILE",
-                   help="recording to write (default runs/<time>-<mission>.mcap)")
+                   help="recording to write (default runs/<time>-<mission>[-<world>].mcap, never an existing file)")
     p.add_argument("--no-record", action="store_true", help="do not record")
     p.add_argument("--record-camera-every", type=int, default=15, metavar="N",
                    help="record every N-th camera frame (default 15: 1 Hz; 0: none; 1: all, 1.5 MB each)")
@@ -67,6 +67,23 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _fresh_recording_path(mission: str, world: str | None) -> Path:
+    """runs/<time>-<mission>[-<world>].mcap, claimed atomically: two runs started in the same second
+    (a sweep, two terminals) never write into one file."""
+    import os
+
+    stem = f"{time.strftime('%Y%m%d-%H%M%S')}-{mission}" + (f"-{Path(world).stem}" if world else "")
+    Path("runs").mkdir(exist_ok=True)
+    for n in range(1, 1000):
+        path = Path("runs") / (f"{stem}.mcap" if n == 1 else f"{stem}-{n}.mcap")
+        try:
+            os.close(os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+            return path
+        except FileExistsError:
+            continue
+    raise OSError(f"no free recording name for {stem} in runs/")
+
+
 def run(args: argparse.Namespace) -> int:
     from executive.mission import MissionErrors
     from sim.scenario import ScenarioConfig, run_scenario
@@ -78,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     record = None
     if not args.no_record:
-        record = args.record or Path("runs") / f"{time.strftime('%Y%m%d-%H%M%S')}-{args.mission.stem}.mcap"
+        record = args.record or _fresh_recording_path(args.mission.stem, args.world)
     cfg = ScenarioConfig(mission=str(args.mission), overrides=tuple(args.set), world=args.world,
                          seed=args.seed, width=args.resolution[0], height=args.resolution[1],
                          pose_source=args.pose_source, record=str(record) if record else None,

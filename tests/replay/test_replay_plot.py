@@ -46,3 +46,20 @@ def test_plot_video_shows_the_run_growing_over_time(mission_recording, tmp_path,
     first, last = (int(np.count_nonzero(np.abs(f.astype(int) - np.array(SLAM_BGR)).sum(axis=2) < 60))
                    for f in (frames[0], frames[-1]))
     assert last > first + 100
+
+
+def test_costmap_picture_shows_the_layers_the_path_and_the_free_distance(mission_recording, tmp_path, capsys):
+    from debug.costmap_picture import COLOURS, FREE_RUN_BGR, PATH_BGR, ROBOT_BGR
+
+    out = tmp_path / "nav.png"
+    assert sk8o(["plot", str(mission_recording), "--costmap-at", "6.0", "-o", str(out)]) == 0
+    assert "free ahead" in capsys.readouterr().out
+    img = cv2.imread(str(out))
+    for colour in (COLOURS["seen free"], COLOURS["occupied"], COLOURS["inflation (centre may not enter)"],
+                   PATH_BGR, FREE_RUN_BGR, ROBOT_BGR):
+        assert count_colour(img, colour) > 20, colour
+
+
+def test_costmap_picture_before_any_grid_is_a_clear_error(mission_recording, tmp_path, capsys):
+    assert sk8o(["plot", str(mission_recording), "--costmap-at", "0.0", "-o", str(tmp_path / "x.png")]) == 2
+    assert "no grid and pose at or before t = 0.0 s" in capsys.readouterr().err
