@@ -38,6 +38,7 @@ from perception.pipeline import PerceptionPipeline
 from robot.arbiter import Arbiter
 from sim.node import SimCore, Truth, robot_state_msg, truth_to_msg
 from sim.world import load_world
+from skills.safety_rules import AUDITED_TOPICS, SafetyAuditor
 
 PERIOD_S = 1.0 / 15.0
 CONTACT_STOP_S = 1.0  # the run goes on this long after the first contact, motors zero
@@ -157,6 +158,7 @@ class ScenarioRunner:
         self.collector = InputCollector()
         self.arbiter = Arbiter()
         self.history = History()
+        self.auditor = SafetyAuditor()  # skills.safety_rules, fed every audited message as published
         self.bus = Bus(config.bus or BusConfig())
         self.nodes = {name: Node(name, self.bus, self.clock)
                       for name in ("sim", "perception", "executive", "arbiter")}
@@ -181,6 +183,8 @@ class ScenarioRunner:
 
     def _publish(self, node: str, topic: str, msg, stamp_ns: int, to_executive: bool = False) -> None:
         seq = self.nodes[node].publish(topic, msg, stamp_ns)
+        if topic in AUDITED_TOPICS:
+            self.auditor.offer(topic, msg, self.clock.now_ns())
         if to_executive:
             self.collector.offer(Received(topic, msg, stamp_ns, seq, node))
 
@@ -269,6 +273,7 @@ class ScenarioRunner:
 
             result = self.executive.tick(self.collector.take(now))
             self.exec_out.publish(result)
+            self.auditor.offer("executive/status", result.status, now)
             for request in result.outputs.perception:
                 self.pipeline.control(request)
             for path in result.outputs.paths:
@@ -284,9 +289,6 @@ class ScenarioRunner:
 
             if not tracking_ok:
                 lost_s += PERIOD_S
-                if motor.speed_mps != 0.0 or motor.yaw_rate_rps != 0.0:
-                    violations.append(f"t={t_s:.2f} s: non-zero cmd/motors while tracking "
-                                      f"{m.TrackingStatus.State.Name(out.tracking.state).lower()}")
             if not self.pipeline.core.mapping_enabled:
                 paused_s += PERIOD_S
             if self.status_cb is not None:
@@ -303,7 +305,7 @@ class ScenarioRunner:
             final = self.executive.status(self.collector.take(self.clock.now_ns()))
             self._publish("executive", "executive/status", final, self.clock.now_ns())
         wall = time.perf_counter() - wall0
-        return self._summary(wall, lost_s, paused_s, min_clearance, violations)
+        return self._summary(wall, lost_s, paused_s, min_clearance, violations + self.auditor.violations)
 
     def _status_line(self, t_s: float, status: m.MissionStatus, tracking: m.TrackingStatus) -> str:
         state = S.State.Name(status.state).lower()
