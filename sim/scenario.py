@@ -52,8 +52,26 @@ class CameraCover:
     start_s: float
     duration_s: float
 
-    def active(self, t_s: float) -> bool:
+    def active(self, t_s: float, robot_xy: tuple[float, float] | None = None) -> bool:
         return self.start_s <= t_s < self.start_s + self.duration_s
+
+
+@dataclass
+class CameraCoverNear:
+    """The lens covered for ``duration_s`` from the first time the robot (true pose, map frame) comes
+    within ``radius_m`` of (``x_m``, ``y_m``): tracking lost at a place, not at a time."""
+
+    x_m: float
+    y_m: float
+    radius_m: float
+    duration_s: float
+    start_s: float | None = None
+
+    def active(self, t_s: float, robot_xy: tuple[float, float] | None = None) -> bool:
+        if self.start_s is None and robot_xy is not None and \
+                math.hypot(robot_xy[0] - self.x_m, robot_xy[1] - self.y_m) <= self.radius_m:
+            self.start_s = t_s
+        return self.start_s is not None and self.start_s <= t_s < self.start_s + self.duration_s
 
 
 @dataclass
@@ -69,7 +87,7 @@ class ScenarioConfig:
     record_camera_every: int = 0  # record every n-th camera frame (0: none; frames are 1.5 MB each)
     max_sim_s: float = 300.0
     realtime: bool = False
-    covers: tuple[CameraCover, ...] = ()
+    covers: tuple[CameraCover | CameraCoverNear, ...] = ()
     integrate_every: int = 1
     grid_period_s: float = 1.5
     bus: BusConfig | None = None
@@ -239,7 +257,7 @@ class ScenarioRunner:
             self.clock.set_ns(now)
             t_s = now / 1e9
             frame_no += 1
-            if any(c.active(t_s) for c in cfg.covers):
+            if any(c.active(t_s, truth.robot_map[:2]) for c in cfg.covers):
                 frame = RgbdFrame(np.zeros_like(frame.colour), np.zeros_like(frame.depth_mm),
                                   frame.intrinsics, frame.stamp_ns, frame.frame_index)
             if cfg.record_camera_every and frame_no % cfg.record_camera_every == 0:

@@ -51,8 +51,16 @@ class BackUp(Skill):
         if motion.source == "":
             self.say("no pose to retrace by: tracking lost and no wheel odometry; staying at zero")
             return Status.FAILURE
+        distance_m = float(self.params["distance_m"])
+        if motion.source == "odometry":  # blind: what is left of the retrace allowed per tracking loss
+            left_m = RETRACE_MAX_DISTANCE_M - motion.odometry_distance_m
+            if left_m < _DONE_M:
+                self.say(f"already retraced {motion.odometry_distance_m:.2f} m without tracking: "
+                         f"no more than {RETRACE_MAX_DISTANCE_M} m blind")
+                return Status.FAILURE
+            distance_m = min(distance_m, left_m)
         if self._path is None:
-            points = motion.retrace_path(float(self.params["distance_m"]))
+            points = motion.retrace_path(distance_m)
             if len(points) < 2 or Polyline(points).length_m < _DONE_M:
                 self.say("no trail to back up along")
                 return Status.FAILURE
@@ -62,7 +70,8 @@ class BackUp(Skill):
         x, y, yaw = motion.pose
         here = np.array([x, y])
         self._s_m = max(self._s_m, path.project(here, self._s_m, self._s_m + 0.3).s_m)
-        if path.length_m - self._s_m <= _DONE_M:
+        blind_over = motion.source == "odometry" and motion.odometry_distance_m >= RETRACE_MAX_DISTANCE_M - _DONE_M
+        if path.length_m - self._s_m <= _DONE_M or blind_over:
             self.say(f"backed up {path.length_m:.2f} m on {motion.source}")
             return Status.SUCCESS
         target = path.point_at(self._s_m + float(self.params["lookahead_m"]))

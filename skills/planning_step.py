@@ -176,7 +176,10 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
         costmap = costmap_for(ctx, grid, params)
         widths, geometry = cover_points(grid.geometry, [pose[:2], goal])
         log_odds = np.pad(grid.log_odds, widths, constant_values=0.0)  # unknown beyond the map
-        blocked = np.pad(costmap.blocked, widths, constant_values=False)
+        closed = costmap.blocked
+        if costmap.goal_inside_outline(*grid.geometry.cell_of(*goal)):
+            closed = closed | costmap.outside_outline  # the goal is in the seen room: stay in it
+        blocked = np.pad(closed, widths, constant_values=False)
         shadow = np.pad(costmap.shadow, widths, constant_values=False)
         rows, cols = planning_window(log_odds, geometry, [pose[:2], goal])
         log_odds, geometry = log_odds[rows, cols], crop(geometry, rows, cols)

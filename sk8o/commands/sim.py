@@ -13,13 +13,22 @@ from sk8o.busargs import add_bus_arguments, bus_config_from_args
 
 
 def _cover(text: str):
-    from sim.scenario import CameraCover
+    from sim.scenario import CameraCover, CameraCoverNear
 
     try:
-        start, duration = (float(v) for v in text.split(":"))
+        where, duration = text.split(":")
+        if "," in where:
+            x, y, r = (float(v) for v in where.split(","))
+            if not (r > 0 and float(duration) > 0):
+                raise ValueError
+            return CameraCoverNear(x, y, r, float(duration))
+        start = float(where)
+        if not (start >= 0 and float(duration) > 0):
+            raise ValueError
+        return CameraCover(start, float(duration))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not START:DURATION in seconds, e.g. 20:2") from None
-    return CameraCover(start, duration)
+        raise argparse.ArgumentTypeError(f"'{text}' is not START:DURATION (seconds, e.g. 20:2) or X,Y,R:DURATION "
+                                         "(within R m of the map point X,Y, e.g. 5.2,0,0.3:7)") from None
 
 
 def _resolution(text: str) -> tuple[int, int]:
@@ -59,7 +68,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--resolution", type=_resolution, default=(640, 480), metavar="WxH",
                    help="camera resolution (default 640x480, the thesis'); 320x240 runs faster")
     p.add_argument("--cover-camera", type=_cover, action="append", default=[], metavar="START:DURATION",
-                   help="cover the lens from START for DURATION seconds of sim time (repeatable)")
+                   help="cover the lens from START for DURATION seconds of sim time, or X,Y,R:DURATION from when "
+                        "the robot first comes within R m of the map point (X, Y) (repeatable)")
     p.add_argument("--max-time", type=float, default=300.0, metavar="S", help="sim time limit (default 300 s)")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.add_argument("--quiet", action="store_true", help="no live status line")

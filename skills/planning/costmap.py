@@ -12,6 +12,10 @@ follower's free-distance limit, so all three agree on the same rules (docs/navig
   Cells seen free are never inferred, so an open door that was seen stays open.
 - **shadow**: unknown cells within ``shadow_reach_m`` of an occupied cell - the unseen ends and backs of
   obstacles. The planner avoids them when it can and charges them when it cannot.
+- **outline**: the convex hull of every occupied (and inferred) cell - the room as far as its walls have
+  been seen. When the goal lies inside it, unknown cells outside it are closed to the planner: a route
+  may not leave the room through a stretch of wall the camera has not seen and come back in elsewhere.
+  A goal outside the outline (beyond the seen walls, across a hall) keeps the optimistic routing.
 - **distances** from every cell to the nearest occupied cell and to the nearest cell not seen free,
   for the footprint checks of the free-distance limit.
 """
@@ -68,6 +72,7 @@ class Costmap:
     inferred: np.ndarray  # unknown cells inferred to be wall
     blocked: np.ndarray  # inflated occupied + inferred: the footprint's centre may not enter
     shadow: np.ndarray  # unknown, not blocked, near an occupied cell
+    inside_outline: np.ndarray  # inside the convex hull of the occupied and inferred cells
     occupied_distance_m: np.ndarray  # cell centre -> nearest occupied or inferred cell centre
     unseen_distance_m: np.ndarray  # cell centre -> nearest cell centre that is not seen free
     config: CostmapConfig
@@ -75,6 +80,24 @@ class Costmap:
     @property
     def known_free(self) -> np.ndarray:
         return (self.classes == FREE) & ~self.blocked
+
+    @property
+    def outside_outline(self) -> np.ndarray:
+        """Unknown cells beyond the seen outline: closed to routes towards a goal inside it."""
+        return ~self.inside_outline & (self.classes == UNKNOWN)
+
+    def goal_inside_outline(self, row: int, col: int) -> bool:
+        return bool(self.geometry.contains(row, col) and self.inside_outline[row, col])
+
+
+def convex_outline(mask: np.ndarray) -> np.ndarray:
+    """Cells inside the convex hull of the True cells of ``mask`` (empty when there are fewer than 3)."""
+    rows, cols = np.nonzero(mask)
+    out = np.zeros(mask.shape, dtype=np.uint8)
+    if len(rows) >= 3:
+        hull = cv2.convexHull(np.stack([cols, rows], axis=1).astype(np.int32))
+        cv2.fillConvexPoly(out, hull, 1)
+    return out.astype(bool)
 
 
 def line_element(length_cells: int, angle_rad: float) -> np.ndarray:
@@ -142,9 +165,10 @@ def build_costmap(log_odds: np.ndarray, geometry: GridGeometry, config: CostmapC
     unseen_distance_m = ndimage.distance_transform_edt(seen_free) * c if (~seen_free).any() else \
         np.full(classes.shape, np.inf)
     shadow = (classes == UNKNOWN) & ~blocked & (occupied_distance_m <= config.shadow_reach_m + 1e-9)
-    return Costmap(geometry, classes, occupied, inferred, blocked, shadow, occupied_distance_m,
-                   unseen_distance_m, config)
+    return Costmap(geometry, classes, occupied, inferred, blocked, shadow, convex_outline(solid),
+                   occupied_distance_m, unseen_distance_m, config)
 
 
-__all__ = ["CLEARANCE_M", "ROBOT_RADIUS_M", "Costmap", "CostmapConfig", "build_costmap", "infer_walls",
+__all__ = ["CLEARANCE_M", "ROBOT_RADIUS_M", "Costmap", "CostmapConfig", "build_costmap", "convex_outline",
+           "infer_walls",
            "line_element"]

@@ -38,6 +38,16 @@ def snap_to_free(blocked: np.ndarray, rc: tuple[int, int], tolerance_cells: floa
     return (int(near_r[lr, lc]) + r0, int(near_c[lr, lc]) + c0)
 
 
+def _cells_in_metres(text: str, geometry: GridGeometry, cells) -> str:
+    """The planner's cell indices, as a person reads them: map coordinates of the cell centres."""
+    for rc in cells:
+        if rc is None:
+            continue
+        x, y = geometry.centre_of(rc[0], rc[1])
+        text = text.replace(str(tuple(int(v) for v in rc)), f"({float(x):.2f}, {float(y):.2f}) m")
+    return text
+
+
 def _prune_mask(result: PlanResult, blocked: np.ndarray, known_free: np.ndarray | None,
                 avoid: np.ndarray | None) -> np.ndarray:
     """Cells a shortcut may not touch: those the pass that found the route kept out of.
@@ -117,7 +127,8 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
 
     notes = [f"{name} moved from {tuple(rc)} to {snapped[name]} out of an inflated obstacle"
              for name, rc in (("start", start_rc), ("goal", goal_rc)) if snapped[name] != rc]
-    reason = "; ".join(([result.reason] if result.reason else []) + notes)
+    reason = _cells_in_metres("; ".join(([result.reason] if result.reason else []) + notes), geometry,
+                              [start_rc, goal_rc, snapped["start"], snapped["goal"]])
     if not result.ok:
         return replace(result, reason=reason)
     waypoints = prune_path(_prune_mask(result, blocked, known_free, avoid), result.cells) if prune \

@@ -47,10 +47,10 @@ def _robot(text: str) -> ScriptedRobot:
     return robot
 
 
-def _drive_then(action: str) -> ScriptedRobot:
+def _drive_then(action: str, skill: str | None = None) -> ScriptedRobot:
     """A robot that drove 6 s (about 1.3 m) towards x = 3 and has just started ``action``."""
     robot = _robot(DRIVE_THEN % action)
-    skill = action.split(":")[0]
+    skill = skill or action.split(":")[0]
     for _ in range(200):
         result = robot.tick()
         if node(result, skill).status == "RUNNING":
@@ -272,3 +272,17 @@ tree: {clear_local_map: {radius_m: 1.0}}
     assert core.mapper.log_odds()[near] == 0.0, "forgotten: unknown again"
     assert core.mapper.log_odds()[far] == -2.0
     assert (core.mapper.log_odds() == 0.0).sum() == pytest.approx(math.pi * 100, rel=0.1)
+
+
+def test_back_up_twice_in_one_tracking_loss_stops_at_the_blind_retrace_limit():
+    robot = _drive_then("sequence: {children: [back_up: {name: first, distance_m: 0.4}, "
+                        "back_up: {name: second, distance_m: 0.4}]}", skill="first")
+    robot.tracking = m.TrackingStatus.LOST
+    x_before = robot.x
+    while not robot.executive.finished:
+        robot.tick()
+    assert x_before - robot.x == pytest.approx(0.5, abs=0.03)
+    assert robot.executive.state == S.FAILED
+    assert robot.executive.reason.startswith("second: already retraced 0.4") and "no more than 0.5 m blind" in \
+        robot.executive.reason
+    assert robot.commands[-1] == (0.0, 0.0)

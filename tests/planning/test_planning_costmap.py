@@ -147,3 +147,43 @@ def test_costmap_config_rejects_nonsense():
 
     with pytest.raises(PlanningError, match="robot_radius_m"):
         CostmapConfig(robot_radius_m=float("nan"))
+
+
+def _room_with_a_long_unseen_stretch():
+    """A seen room (x -0.9..3, y -3.5..3.5). A pen in its south-east corner uses the east wall as its
+    fourth side, and the camera never saw two 1.4 m stretches of that wall: one beside the robot's half of
+    the room, one inside the pen. The goal is in the pen."""
+    x, y = _xy()
+    log_odds = np.zeros(GEOMETRY.shape, dtype=np.float32)
+    room = (x > -0.9) & (x < 3.0) & (np.abs(y) < 3.5)
+    log_odds[room] = LOGODDS_MIN
+    walls = ((np.abs(np.abs(y) - 3.5) < 0.05) & (x > -0.95) & (x < 3.05)) | \
+        ((np.abs(x + 0.9) < 0.05) & (np.abs(y) < 3.55)) | ((np.abs(x - 3.0) < 0.05) & (np.abs(y) < 3.55))
+    pen = ((np.abs(x - 1.5) < 0.05) & (y < -0.5)) | ((np.abs(y + 0.5) < 0.05) & (x > 1.45) & (x < 3.05))
+    log_odds[walls | pen] = LOGODDS_MAX
+    inside_pen = (x > 1.55) & (x < 2.95) & (y < -0.55)
+    log_odds[inside_pen] = 0.0  # the panels are taller than the camera: never seen inside
+    for y0 in (0.5, -2.9):  # the two unseen stretches of the east wall
+        log_odds[(np.abs(x - 3.0) < 0.2) & (y > y0) & (y < y0 + 1.4)] = 0.0
+    return log_odds
+
+
+def test_a_goal_inside_the_seen_room_is_not_reached_by_leaving_the_room_through_an_unseen_stretch():
+    log_odds = _room_with_a_long_unseen_stretch()
+    costmap = build_costmap(log_odds, GEOMETRY)
+    goal = (2.3, -2.0)
+    assert costmap.goal_inside_outline(*GEOMETRY.cell_of(*goal))
+    closed = costmap.blocked | costmap.outside_outline
+    result = plan_path(log_odds, GEOMETRY, (0.0, 0.0), goal, blocked=closed, avoid=costmap.shadow)
+    assert not result.ok and "unreachable" in result.reason
+    # Without the outline the planner leaves the room through one unseen stretch and comes in by the other.
+    loose = plan_path(log_odds, GEOMETRY, (0.0, 0.0), goal, blocked=costmap.blocked)
+    assert loose.ok and loose.path_xy[:, 0].max() > 3.0
+
+
+def test_a_goal_beyond_the_seen_outline_keeps_optimistic_routing():
+    log_odds = _room_with_a_long_unseen_stretch()
+    costmap = build_costmap(log_odds, GEOMETRY)
+    assert not costmap.goal_inside_outline(*GEOMETRY.cell_of(5.5, 1.0))
+    result = plan_path(log_odds, GEOMETRY, (0.0, 0.0), (5.5, 1.0), blocked=costmap.blocked, avoid=costmap.shadow)
+    assert result.ok
