@@ -99,7 +99,7 @@ def path_blocked(ctx: ExecutiveContext, grid: GridView, path_xy: np.ndarray, par
         return False
     rows, cols = grid.geometry.cell_of(pts[:, 0], pts[:, 1])
     inside = grid.geometry.contains(rows, cols)
-    mask = costmap_for(ctx, grid, params).blocked
+    mask = costmap_for(ctx, grid, params).seen_blocked  # inferred walls are hypotheses: they block no path
     return bool(mask[rows[inside], cols[inside]].any())
 
 
@@ -176,15 +176,18 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
         costmap = costmap_for(ctx, grid, params)
         widths, geometry = cover_points(grid.geometry, [pose[:2], goal])
         log_odds = np.pad(grid.log_odds, widths, constant_values=0.0)  # unknown beyond the map
-        closed = costmap.blocked
+        closed, seen_closed = costmap.blocked, costmap.seen_blocked
         if costmap.goal_inside_outline(*grid.geometry.cell_of(*goal)):
             closed = closed | costmap.outside_outline  # the goal is in the seen room: stay in it
+            seen_closed = seen_closed | costmap.outside_outline
         blocked = np.pad(closed, widths, constant_values=False)
+        relaxed = np.pad(seen_closed, widths, constant_values=False)
         shadow = np.pad(costmap.shadow, widths, constant_values=False)
         rows, cols = planning_window(log_odds, geometry, [pose[:2], goal])
         log_odds, geometry = log_odds[rows, cols], crop(geometry, rows, cols)
         result = plan_path(log_odds, geometry, pose[:2], goal, blocked=blocked[rows, cols],
-                           avoid=shadow[rows, cols], planner=params.get("planner", "bfs"),
+                           avoid=shadow[rows, cols], relaxed=relaxed[rows, cols],
+                           planner=params.get("planner", "bfs"),
                            allow_unknown=bool(params.get("allow_unknown", True)))
     except (OutsideGridError, PlanningError) as exc:
         return False, f"cannot plan: {exc}"

@@ -7,17 +7,19 @@ follower's free-distance limit, so all three agree on the same rules (docs/navig
   half a cell, for where inside its cell an obstacle may stand) to an occupied cell. A path of cell
   centres outside ``blocked`` keeps ``radius + margin`` from every occupied cell.
 - **inferred walls**: unknown cells on a straight gap shorter than ``infer_gap_m`` between two
-  occupied cells (directional morphological closings, applied to unknown cells only). A wall seen on both sides of an
-  unseen stretch is assumed to go on; the gap counts as occupied until the camera sees through it.
-  Cells seen free are never inferred, so an open door that was seen stays open.
+  occupied cells (directional morphological closings, applied to unknown cells only). They are a
+  hypothesis: the search crosses them only in its last pass, when nothing else reaches the goal, and
+  the follower never drives onto them before the camera has seen them. A wall seen on both sides of an
+  unseen stretch is assumed to go on until the camera sees through it; cells seen free are never
+  inferred, so an open door that was seen stays open.
 - **shadow**: unknown cells within ``shadow_reach_m`` of an occupied cell - the unseen ends and backs of
   obstacles. The planner avoids them when it can and charges them when it cannot.
 - **outline**: the convex hull of every occupied (and inferred) cell - the room as far as its walls have
   been seen. When the goal lies inside it, unknown cells outside it are closed to the planner: a route
   may not leave the room through a stretch of wall the camera has not seen and come back in elsewhere.
   A goal outside the outline (beyond the seen walls, across a hall) keeps the optimistic routing.
-- **distances** from every cell to the nearest occupied cell and to the nearest cell not seen free,
-  for the footprint checks of the free-distance limit.
+- **distances** from every cell to the nearest occupied (or inferred) cell, for the footprint checks of
+  the free-distance limit.
 """
 
 from __future__ import annotations
@@ -71,10 +73,10 @@ class Costmap:
     occupied: np.ndarray  # seen occupied, plus marked (stall) cells
     inferred: np.ndarray  # unknown cells inferred to be wall
     blocked: np.ndarray  # inflated occupied + inferred: the footprint's centre may not enter
+    seen_blocked: np.ndarray  # inflated occupied only: the last-resort search may cross inferred walls
     shadow: np.ndarray  # unknown, not blocked, near an occupied cell
     inside_outline: np.ndarray  # inside the convex hull of the occupied and inferred cells
     occupied_distance_m: np.ndarray  # cell centre -> nearest occupied or inferred cell centre
-    unseen_distance_m: np.ndarray  # cell centre -> nearest cell centre that is not seen free
     config: CostmapConfig
 
     @property
@@ -155,19 +157,27 @@ def build_costmap(log_odds: np.ndarray, geometry: GridGeometry, config: CostmapC
         occupied_distance_m = ndimage.distance_transform_edt(~solid) * c
     else:
         occupied_distance_m = np.full(classes.shape, np.inf)
+    blocked = _inflate(solid, config, c)
+    seen_blocked = _inflate(occupied, config, c)
+    shadow = (classes == UNKNOWN) & ~blocked & (occupied_distance_m <= config.shadow_reach_m + 1e-9)
+    return Costmap(geometry, classes, occupied, inferred, blocked, seen_blocked, shadow, convex_outline(solid),
+                   occupied_distance_m, config)
+
+
+def _inflate(mask: np.ndarray, config: CostmapConfig, cell_size_m: float) -> np.ndarray:
+    """Cells whose centre is within the inflation radius of a True cell."""
+    if not mask.any():
+        return np.zeros(mask.shape, dtype=bool)
     if config.inflation_cells is not None:
         # The thesis' square inflation (5 x 5 block for 2 cells), kept for missions that ask for it.
         size = 2 * config.inflation_cells + 1
-        blocked = ndimage.maximum_filter(solid, size=size, mode="constant", cval=False)
+        element = np.ones((size, size), dtype=np.uint8)
     else:
-        blocked = occupied_distance_m <= config.inflation_radius_cells(c) * c + 1e-9
-    seen_free = classes == FREE
-    unseen_distance_m = ndimage.distance_transform_edt(seen_free) * c if (~seen_free).any() else \
-        np.full(classes.shape, np.inf)
-    shadow = (classes == UNKNOWN) & ~blocked & (occupied_distance_m <= config.shadow_reach_m + 1e-9)
-    return Costmap(geometry, classes, occupied, inferred, blocked, shadow, convex_outline(solid),
-                   occupied_distance_m, unseen_distance_m, config)
-
+        radius = config.inflation_radius_cells(cell_size_m)
+        k = int(np.floor(radius))
+        yy, xx = np.mgrid[-k:k + 1, -k:k + 1]
+        element = (xx * xx + yy * yy <= radius * radius + 1e-9).astype(np.uint8)
+    return cv2.dilate(mask.astype(np.uint8), element, borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)
 
 __all__ = ["CLEARANCE_M", "ROBOT_RADIUS_M", "Costmap", "CostmapConfig", "build_costmap", "convex_outline",
            "infer_walls",

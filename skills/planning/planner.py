@@ -10,7 +10,8 @@ from scipy import ndimage
 
 from bus.gridmap import FREE, OCCUPIED, GridGeometry, classify
 from skills.planning.inflation import clearance_cost, inflate
-from skills.planning.result import PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PlanningError, PlanResult
+from skills.planning.result import (PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PASS_THROUGH_INFERRED, PlanningError,
+                                    PlanResult)
 from skills.planning.search import plan_astar, plan_bfs
 from skills.planning.smoothing import prune_path
 
@@ -49,13 +50,13 @@ def _cells_in_metres(text: str, geometry: GridGeometry, cells) -> str:
 
 
 def _prune_mask(result: PlanResult, blocked: np.ndarray, known_free: np.ndarray | None,
-                avoid: np.ndarray | None) -> np.ndarray:
+                avoid: np.ndarray | None, relaxed: np.ndarray | None = None) -> np.ndarray:
     """Cells a shortcut may not touch: those the pass that found the route kept out of.
 
     A route found over known-free cells stays on them when pruned, and one that kept out of the
     unseen shadows stays out of them; a shortcut may not cut a corner the search went round.
     """
-    mask = blocked.copy()
+    mask = (relaxed if result.pass_used == PASS_THROUGH_INFERRED and relaxed is not None else blocked).copy()
     if result.pass_used == PASS_KNOWN_FREE and known_free is not None:
         mask |= ~known_free
     elif result.pass_used == PASS_AVOIDING_SHADOWS and avoid is not None:
@@ -72,7 +73,7 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
               use_known_free: bool = True, allow_unknown: bool = True, prune: bool = True,
               clearance_reach_m: float = 0.5, clearance_weight: float = 2.0,
               blocked: np.ndarray | None = None, avoid: np.ndarray | None = None,
-              avoid_cost: float = 3.0) -> PlanResult:
+              avoid_cost: float = 3.0, relaxed: np.ndarray | None = None) -> PlanResult:
     """Path from ``start_xy`` to ``goal_xy`` (map metres) through the inflated grid.
 
     Obstacles (``classify`` OCCUPIED) grow by ``inflation_cells`` if given, else by
@@ -84,7 +85,8 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
     moves) or "astar" (octile length plus clearance cost). ``path_xy`` holds the pruned
     waypoints (cell centres); ``cells`` the full cell path. ``avoid`` (the unseen shadows of a
     :class:`skills.planning.costmap.Costmap`) is kept out of when a route exists without it; A*
-    also charges ``avoid_cost`` per move into such a cell when it cannot.
+    also charges ``avoid_cost`` per move into such a cell when it cannot. ``relaxed`` (the blocked
+    mask without inferred walls) allows a last pass across walls that were inferred, never seen.
     """
     if planner not in PLANNERS:
         raise PlanningError(f"planner must be one of {PLANNERS}, got {planner!r}")
@@ -111,19 +113,20 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
         snapped[name] = snap_to_free(blocked, rc, tolerance_cells)
         if snapped[name] is None:
             return PlanResult(False, planner, start_rc=start_rc, goal_rc=goal_rc,
-                              reason=f"{name} {tuple(rc)} is inside an inflated obstacle with no "
-                                     f"free cell within {snap_tolerance_m:.2f} m")
+                              reason=_cells_in_metres(f"{name} {tuple(rc)} is inside an inflated obstacle "
+                                                      f"with no free cell within {snap_tolerance_m:.2f} m",
+                                                      geometry, [rc]))
 
     if planner == "bfs":
         result = plan_bfs(blocked, known_free, snapped["start"], snapped["goal"],
-                          allow_unknown=allow_unknown, avoid=avoid)
+                          allow_unknown=allow_unknown, avoid=avoid, relaxed=relaxed)
     else:
         cost = clearance_cost(blocked, geometry.cell_size_m, reach_m=clearance_reach_m,
                               weight=clearance_weight)
         if avoid is not None:
             cost = cost + avoid_cost * avoid
         result = plan_astar(blocked, known_free, snapped["start"], snapped["goal"], cell_cost=cost,
-                            allow_unknown=allow_unknown, avoid=avoid)
+                            allow_unknown=allow_unknown, avoid=avoid, relaxed=relaxed)
 
     notes = [f"{name} moved from {tuple(rc)} to {snapped[name]} out of an inflated obstacle"
              for name, rc in (("start", start_rc), ("goal", goal_rc)) if snapped[name] != rc]
@@ -131,7 +134,7 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
                               [start_rc, goal_rc, snapped["start"], snapped["goal"]])
     if not result.ok:
         return replace(result, reason=reason)
-    waypoints = prune_path(_prune_mask(result, blocked, known_free, avoid), result.cells) if prune \
+    waypoints = prune_path(_prune_mask(result, blocked, known_free, avoid, relaxed), result.cells) if prune \
         else result.cells
     x, y = geometry.centre_of(waypoints[:, 0], waypoints[:, 1])
     path_xy = np.stack([x, y], axis=1)

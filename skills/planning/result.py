@@ -11,6 +11,8 @@ PASS_KNOWN_FREE = "known_free"
 PASS_NOT_OBSTACLE = "not_obstacle"
 # Between the two: not an obstacle and clear of the unseen shadows of obstacles (skills.planning.costmap).
 PASS_AVOIDING_SHADOWS = "avoiding_shadows"
+# Last: across walls that were only inferred (never seen), when nothing else reaches the goal.
+PASS_THROUGH_INFERRED = "through_inferred_walls"
 
 
 class PlanningError(ValueError):

@@ -15,8 +15,8 @@ from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
 from bus.gridmap import OutsideGridError
 from skills.planning.graph import STEP_CELLS, GridGraph, build_grid_graph, walk_predecessors
-from skills.planning.result import (PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, PlanningError,
-                                    PlanResult)
+from skills.planning.result import (PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PASS_NOT_OBSTACLE,
+                                    PASS_THROUGH_INFERRED, PlanningError, PlanResult)
 
 
 def _check_request(blocked: np.ndarray, known_free: np.ndarray | None,
@@ -42,11 +42,12 @@ def path_length_cells(cells: np.ndarray) -> float:
 
 def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
             start_rc: tuple[int, int], goal_rc: tuple[int, int], allow_unknown: bool = True,
-            avoid: np.ndarray | None = None):
+            avoid: np.ndarray | None = None, relaxed: np.ndarray | None = None):
     """(name, passable mask) for each pass, in order. Start and goal count as known free.
 
     ``avoid`` (the unseen shadows of obstacles) adds a pass between the known-free and the
-    not-obstacle one that keeps out of those cells.
+    not-obstacle one that keeps out of those cells; ``relaxed`` (the blocked mask without inferred
+    walls) adds a last pass that may cross walls that were inferred but never seen.
     """
     not_blocked = ~blocked.astype(bool)
     if known_free is not None:
@@ -64,6 +65,12 @@ def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
         clear[goal_rc] = True
         yield PASS_AVOIDING_SHADOWS, clear
     yield PASS_NOT_OBSTACLE, not_blocked
+    if relaxed is not None:
+        if relaxed.shape != blocked.shape:
+            raise PlanningError(f"relaxed mask shape {relaxed.shape} != blocked shape {blocked.shape}")
+        opened = ~relaxed.astype(bool)
+        if (opened & ~not_blocked).any():
+            yield PASS_THROUGH_INFERRED, opened
 
 
 def _blocked_endpoint(blocked: np.ndarray, start_rc, goal_rc, planner: str) -> PlanResult | None:
@@ -100,7 +107,8 @@ def _unreachable(planner: str, known_free: np.ndarray | None, start_rc, goal_rc,
 
 def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
              start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
-             allow_unknown: bool = True, avoid: np.ndarray | None = None) -> PlanResult:
+             allow_unknown: bool = True, avoid: np.ndarray | None = None,
+             relaxed: np.ndarray | None = None) -> PlanResult:
     """Thesis BFS: fewest 8-connected moves, known-free cells first, then any unblocked cell.
 
     ``blocked`` is the inflated obstacle mask; ``known_free`` the cells the map has seen free
@@ -114,7 +122,7 @@ def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
     failure = _blocked_endpoint(blocked, start_rc, goal_rc, "bfs")
     if failure is not None:
         return failure
-    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid):
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid, relaxed):
         graph = build_grid_graph(passable)
         start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
         _, predecessors = breadth_first_order(graph.graph, start_node, directed=True,
@@ -164,7 +172,7 @@ def _bounded_dijkstra(weighted: csr_array, start_node: int, goal_node: int,
 def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
                start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
                cell_cost: np.ndarray | None = None, allow_unknown: bool = True,
-               avoid: np.ndarray | None = None) -> PlanResult:
+               avoid: np.ndarray | None = None, relaxed: np.ndarray | None = None) -> PlanResult:
     """Least-cost 8-connected path with octile move lengths and an optional per-cell cost.
 
     ``cell_cost`` (>= 0, e.g. from :func:`skills.planning.inflation.clearance_cost`) makes the
@@ -184,7 +192,7 @@ def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
     if failure is not None:
         return failure
     lower_bound = octile_cells(start_rc, goal_rc)
-    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid):
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid, relaxed):
         graph = build_grid_graph(passable)
         start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
         predecessors = _bounded_dijkstra(_weighted(graph, cell_cost), start_node, goal_node,

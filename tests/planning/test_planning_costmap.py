@@ -8,7 +8,7 @@ import pytest
 from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from skills.planning import PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, plan_path
 from skills.planning.costmap import CostmapConfig, build_costmap, infer_walls
-from skills.planning.result import PASS_AVOIDING_SHADOWS
+from skills.planning.result import PASS_AVOIDING_SHADOWS, PASS_THROUGH_INFERRED
 from bus.gridmap import classify
 
 GEOMETRY = GridGeometry(0.1, 80, 80, -1.0, -4.0)  # x -1..7, y -4..4
@@ -99,7 +99,7 @@ def _room_with_unseen_stretch(gap_m: float, gap_seen_free: bool):
     return log_odds
 
 
-def test_an_unseen_gap_narrower_than_the_rule_is_inferred_wall_and_there_is_no_path():
+def test_an_unseen_gap_narrower_than_the_rule_is_inferred_wall_crossed_only_as_a_last_resort():
     log_odds = _room_with_unseen_stretch(0.8, gap_seen_free=False)
     # Close the room: walls along y = +-3.5 and x = -0.9, all seen.
     x, y = _xy()
@@ -108,6 +108,10 @@ def test_an_unseen_gap_narrower_than_the_rule_is_inferred_wall_and_there_is_no_p
     result, costmap = _plan(log_odds, (0.0, 0.0), (5.0, 0.0))
     assert costmap.inferred.any()
     assert not result.ok and "unreachable" in result.reason
+    last = plan_path(log_odds, GEOMETRY, (0.0, 0.0), (5.0, 0.0), blocked=costmap.blocked, avoid=costmap.shadow,
+                     relaxed=costmap.seen_blocked)
+    assert last.ok and last.pass_used == PASS_THROUGH_INFERRED
+    assert np.abs(last.path_xy[:, 1]).max() < 0.4, "through the unseen gap, the only way"
 
 
 def test_the_same_gap_seen_free_is_passable():
