@@ -9,7 +9,7 @@ from py_trees.common import Status
 
 from skills.base import Skill
 from skills.control import LAWS, CarrotFollower, FollowerParams
-from skills.control.free_space import free_ahead
+from skills.control.free_space import FootprintCheck
 from skills.control.stall import StallDetector, StallParams
 from skills.params import COSTMAP_PARAMS, MAX_SPEED_MPS, MAX_YAW_RATE_DPS, TOLERANCE
 from skills.planning_step import costmap_for
@@ -101,12 +101,13 @@ class FollowCarrot(Skill):
             self._mark_ahead(pose)
             self.say(stalled)
             return Status.FAILURE
-        free_space = self._free_space(pose)
-        if free_space is False:
+        costmap = self._costmap()
+        if costmap is False:
             self.say("no map to check the way ahead against: not driving")
             self._commanded_mps = 0.0
             return Status.RUNNING
-        cmd = self.follower.update(pose, np.asarray(path), self.ctx.control_period_s, free_space=free_space or None)
+        check = FootprintCheck(costmap, pose) if costmap is not None else None
+        cmd = self.follower.update(pose, np.asarray(path), self.ctx.control_period_s, check=check)
         if cmd.done:
             self.say("at the end of the path")
             return Status.SUCCESS
@@ -131,15 +132,14 @@ class FollowCarrot(Skill):
         self.say(f"{cmd.distance_remaining_m:.2f} m to go, cross-track {cmd.cross_track_m * 100:.0f} cm{state}")
         return Status.RUNNING
 
-    def _free_space(self, pose: tuple[float, float, float]):
-        """The follower's free-distance callback; None when off; False when on but there is no map."""
+    def _costmap(self):
+        """The grid's costmap; None when looking before driving is off; False when on but there is no map."""
         if not self.params["look_before_driving"]:
             return None
         grid = self.ctx.inputs.grid
         if grid is None:
             return False
-        costmap = costmap_for(self.ctx, grid, self.params)
-        return lambda path, s_m: free_ahead(costmap, path, s_m, (pose[0], pose[1]))
+        return costmap_for(self.ctx, grid, self.params)
 
     def _stalled(self, pose: tuple[float, float, float]) -> str | None:
         if self.stall is None:

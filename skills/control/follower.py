@@ -11,13 +11,16 @@ pure-pursuit arc to the carrot, speed drops on tight curvature and near the goal
 heading error turns the robot on the spot first.
 
 Both laws share two rules that keep the camera ahead of the wheels (docs/navigation.md):
-- **turn in place**: when the heading error to the carrot exceeds ``turn_in_place_rad`` the robot
-  stops and turns on the spot until the error is below ``turn_resume_rad``, so it faces (and its
-  camera sees) where it is about to drive instead of sweeping an arc into unseen space;
+- **turn in place**: when the heading error to the path (its direction ``turn_preview_m`` ahead of
+  the robot) exceeds ``turn_in_place_rad`` the robot stops and turns on the spot until the error is
+  below ``turn_resume_rad``, so it faces (and its camera sees) where it is about to drive instead of
+  sweeping an arc into unseen space;
 - **free-distance limit**: given how far along the path the footprint stays on cells seen free
   (:func:`skills.control.free_space.free_ahead`), forward speed is capped so the robot stops
   ``stop_margin_m`` short of the first cell that is not, within ``braking_time_s``; stopped there,
-  it turns to look at that cell.
+  it turns to look at that cell. The same rule is applied along the arc the command itself would
+  drive (:func:`~skills.control.free_space.free_along_motion`): a law that cuts a corner towards an
+  obstacle is slowed, and stopped and turned to the path's direction, before its footprint gets there.
 
 Both stop with a zero command once the robot is within the goal tolerance of the path's end.
 """
@@ -25,13 +28,12 @@ Both stop with a zero command once the robot is within the goal tolerance of the
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from bus.geometry import wrap_angle
-from skills.control.free_space import FreeAhead
+from skills.control.free_space import FootprintCheck, FreeAhead
 from skills.control.path import PathError, Polyline
 
 LAWS = ("thesis", "rpp")
@@ -69,6 +71,7 @@ class FollowerParams:
     # Both laws: turn on the spot above this heading error, drive again below the resume angle.
     turn_in_place_rad: float = math.radians(40.0)
     turn_resume_rad: float = math.radians(15.0)
+    turn_preview_m: float = 0.2  # the path's direction this far ahead of the robot's projection
     # Free-distance limit: speed <= (free distance - stop margin) / braking time.
     braking_time_s: float = 1.0
     stop_margin_m: float = 0.05
@@ -140,11 +143,11 @@ class CarrotFollower:
         return self._s_m
 
     def update(self, pose_xy_yaw: tuple[float, float, float], path_xy: np.ndarray,
-               dt_s: float, free_space: Callable[[Polyline, float], FreeAhead] | None = None) -> Command:
+               dt_s: float, check: FootprintCheck | None = None) -> Command:
         """Command for the robot at ``pose_xy_yaw`` (map frame) following ``path_xy`` (N, 2).
 
-        ``free_space(path, s_m)`` says how far beyond arc length ``s_m`` (the robot's progress) the
-        footprint stays on seen-free cells; None drives without that limit.
+        ``check`` applies the free-space rule (:mod:`skills.control.free_space`) around this pose: along
+        the path, to the carrot, and along the arc the command would drive. None drives without it.
         """
         x, y, yaw = (float(v) for v in pose_xy_yaw)
         if not all(math.isfinite(v) for v in (x, y, yaw)):
@@ -170,15 +173,22 @@ class CarrotFollower:
             return Command(0.0, 0.0, (float(path.end[0]), float(path.end[1])), 0.0,
                            projection.cross_track_m, True)
 
-        free = free_space(path, self._s_m) if free_space is not None else None
+        free = check.along_path(path, self._s_m) if check is not None else None
         lookahead_m = self._lookahead_m()
         carrot = self._carrot(path, here, lookahead_m, near_end)
+        if check is not None:
+            carrot = self._reachable_carrot(path, here, carrot, check)
         heading_error = float(wrap_angle(math.atan2(carrot[1] - y, carrot[0] - x) - yaw))
+        # The error to the path itself (its direction just ahead of the robot) decides turning in place:
+        # at a corner the robot pivots on the corner, not where the carrot first swings round it.
+        ahead = path.point_at(self._s_m + p.turn_preview_m) - here
+        path_error = float(wrap_angle(math.atan2(ahead[1], ahead[0]) - yaw)) \
+            if float(np.hypot(*ahead)) > 0.02 else heading_error
         mode = ""
-        if abs(heading_error) > p.turn_in_place_rad or (self._turning and abs(heading_error) > p.turn_resume_rad):
+        if abs(path_error) > p.turn_in_place_rad or (self._turning and abs(path_error) > p.turn_resume_rad):
             self._turning = True
             mode = "turning in place"
-            speed, yaw_rate = 0.0, self._turn_rate(heading_error)
+            speed, yaw_rate = 0.0, self._turn_rate(path_error)
         else:
             self._turning = False
             if p.law == "thesis":
@@ -196,6 +206,21 @@ class CarrotFollower:
         if speed > limit:  # a hard cap after the filter: the filter must not carry the robot on
             speed = self._speed_mps = limit
             mode = mode or "limited by free space"
+        if check is not None and speed > 0.0:
+            arc_limit = self._free_space_limit(check.along_motion(speed, yaw_rate))
+            if speed > arc_limit:
+                # The law's arc cuts in towards an obstacle: follow the path's own direction instead
+                # (the path is clear), on the spot if even that arc is not.
+                tangent = path.point_at(self._s_m + 0.15) - here
+                along_path = self._turn_rate(float(wrap_angle(math.atan2(tangent[1], tangent[0]) - yaw)))
+                path_limit = self._free_space_limit(check.along_motion(speed, along_path))
+                if path_limit > arc_limit:
+                    yaw_rate, arc_limit = along_path, path_limit
+                elif arc_limit == 0.0 and not self._turning:
+                    yaw_rate = along_path
+                speed = self._speed_mps = min(speed, arc_limit)
+                self._yaw_rate_rps = yaw_rate
+                mode = "limited by the footprint check"
         return Command(speed, yaw_rate, (float(carrot[0]), float(carrot[1])), remaining_m,
                        projection.cross_track_m, False, heading_error, mode, limit, free)
 
@@ -233,6 +258,26 @@ class CarrotFollower:
             return found[1]
         # Further than the look-ahead from the path: aim a look-ahead beyond the nearest point.
         return path.point_at(self._s_m + lookahead_m)
+
+    def _reachable_carrot(self, path: Polyline, here: np.ndarray, carrot: np.ndarray,
+                          check: FootprintCheck) -> np.ndarray:
+        """The carrot, pulled back along the path until the straight line to it keeps the footprint clear.
+
+        A carrot round a corner would have the robot cut it towards the obstacle it rounds; the nearer
+        carrot takes it to the corner first, where it turns on the spot.
+        """
+        def clear(point: np.ndarray) -> bool:
+            ahead = check.to_point(point)
+            return ahead.blocked_xy is None or ahead.reason == "not seen free"  # unseen: the limit handles it
+
+        if clear(carrot):
+            return carrot
+        s_carrot = path.project(carrot, self._s_m, self._s_m + self.params.progress_window_m + 1.0).s_m
+        for s_m in np.arange(s_carrot - 0.05, self._s_m, -0.05):
+            point = path.point_at(float(s_m))
+            if clear(point):
+                return point
+        return path.point_at(self._s_m + 0.05)
 
     def _turn_rate(self, heading_error: float) -> float:
         p = self.params

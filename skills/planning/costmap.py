@@ -84,6 +84,11 @@ class Costmap:
         return (self.classes == FREE) & ~self.blocked
 
     @property
+    def keep_out_m(self) -> float:
+        """Centre distance to an occupied cell's centre that the footprint keeps (the blocked radius)."""
+        return self.config.inflation_radius_cells(self.geometry.cell_size_m) * self.geometry.cell_size_m
+
+    @property
     def outside_outline(self) -> np.ndarray:
         """Unknown cells beyond the seen outline: closed to routes towards a goal inside it."""
         return ~self.inside_outline & (self.classes == UNKNOWN)

@@ -9,7 +9,7 @@ import pytest
 
 from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from skills.control import CarrotFollower, FollowerParams, Polyline
-from skills.control.free_space import free_ahead
+from skills.control.free_space import FootprintCheck, free_ahead
 from skills.planning.costmap import build_costmap
 
 DT_S = 1.0 / 15.0
@@ -76,8 +76,7 @@ def test_speed_is_capped_so_the_robot_stops_before_unseen_space():
     follower = CarrotFollower(FollowerParams(smoothing_tau_s=0.0))
     x, speeds = 0.0, []
     for _ in range(200):
-        cmd = follower.update((x, 0.0, 0.0), STRAIGHT, DT_S,
-                              free_space=lambda path, s, x=x: free_ahead(costmap, path, s, (x, 0.0)))
+        cmd = follower.update((x, 0.0, 0.0), STRAIGHT, DT_S, check=FootprintCheck(costmap, (x, 0.0, 0.0)))
         speeds.append(cmd.speed_mps)
         x += cmd.speed_mps * DT_S
     assert speeds[0] == pytest.approx(0.25)
@@ -104,6 +103,49 @@ def test_stopped_before_unseen_cells_off_the_heading_it_turns_to_look_at_them():
     costmap = build_costmap(log_odds, GEOMETRY)
     follower = CarrotFollower(FollowerParams(smoothing_tau_s=0.0))
     pose = (0.75, 0.0, 0.0)
-    cmd = follower.update(pose, path, DT_S, free_space=lambda p, s: free_ahead(costmap, p, s, pose[:2]))
+    cmd = follower.update(pose, path, DT_S, check=FootprintCheck(costmap, pose))
     assert cmd.speed_mps == 0.0
     assert cmd.yaw_rate_rps > 0.0  # turning left, towards the unseen leg
+
+
+def _corner_world():
+    """Seen free everywhere; a box whose corner a path rounds at the planner's clearance."""
+    log_odds = np.full(GEOMETRY.shape, LOGODDS_MIN, dtype=np.float32)
+    rows, cols = np.indices(GEOMETRY.shape)
+    x, y = GEOMETRY.centre_of(rows, cols)
+    box = (x > 1.0) & (x < 3.0) & (y > 0.3) & (y < 1.9)
+    log_odds[box] = LOGODDS_MAX
+    return log_odds, np.stack([x[box], y[box]], axis=1)
+
+
+def _drive(follower, path, costmap, guard: bool, pose=(0.0, 0.0, 0.0), ticks=600):
+    x, y, yaw = pose
+    trajectory = []
+    for _ in range(ticks):
+        cmd = follower.update((x, y, yaw), path, DT_S, check=FootprintCheck(costmap, (x, y, yaw)) if guard else None)
+        if cmd.done:
+            break
+        yaw += cmd.yaw_rate_rps * DT_S
+        x += cmd.speed_mps * math.cos(yaw) * DT_S
+        y += cmd.speed_mps * math.sin(yaw) * DT_S
+        trajectory.append((x, y))
+    return np.array(trajectory), cmd
+
+
+def test_a_law_that_would_cut_a_corner_towards_an_obstacle_is_kept_off_it_and_still_gets_round():
+    log_odds, box = _corner_world()
+    costmap = build_costmap(log_odds, GEOMETRY)
+    # Along the box's south face at the planner's clearance, then a sharp left up its east face.
+    keep = costmap.keep_out_m
+    y0, x1 = 0.35 - keep - 0.01, 2.95 + keep + 0.01  # box cell centres: south row y 0.35, east column x 2.95
+    path = np.array([[0.0, y0], [x1, y0], [x1, 1.5]])
+
+    def nearest(traj):
+        return float(np.min(np.hypot(traj[:, None, 0] - box[None, :, 0], traj[:, None, 1] - box[None, :, 1])))
+
+    loose, _ = _drive(CarrotFollower(FollowerParams(law="thesis")), path, costmap, guard=False, pose=(0.0, y0, 0.0))
+    guarded, last = _drive(CarrotFollower(FollowerParams(law="thesis")), path, costmap, guard=True,
+                           pose=(0.0, y0, 0.0))
+    assert nearest(loose) < keep - 0.04, "the thesis law cuts the corner towards the box"
+    assert nearest(guarded) >= keep - 0.03, "checked on its own arc, it does not"
+    assert np.hypot(*(guarded[-1] - path[-1])) < 0.2, "and it still gets round"
