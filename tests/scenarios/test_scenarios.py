@@ -34,7 +34,7 @@ def _run(tmp_path, name: str, pose_source: str = "truth", resolution=(320, 240),
 
 def _assert_safe_success(summary, record):
     assert summary.success, summary.reason
-    assert summary.collisions == 0
+    assert summary.contacts == 0
     assert summary.distance_to_goal_m <= 0.2
     assert safety_violations(record) == []
 
@@ -90,7 +90,7 @@ def test_unreachable_goal_fails_with_the_reason_without_wandering(tmp_path):
     assert summary.result == "failed"
     assert "inside an inflated obstacle" in summary.reason or "no path" in summary.reason
     assert summary.path_length_m < 1.0, "it must not wander"
-    assert summary.collisions == 0
+    assert summary.contacts == 0
     assert safety_violations(record) == []
 
 
