@@ -10,6 +10,7 @@ distance; the follower stops before it and turns to look at it.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -36,6 +37,16 @@ class FreeAhead:
     reason: str = ""  # "not seen free", "occupied", "outside the map"
 
 
+@functools.lru_cache(maxsize=8)
+def _footprint_offsets(radius_m: float, cell_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cell offsets of the footprint: cells whose centre lies within the radius, less half a cell."""
+    reach = max(radius_m - cell_m / 2.0, 0.0) / cell_m
+    k = int(np.floor(reach))
+    dr, dc = np.mgrid[-k:k + 1, -k:k + 1]
+    keep = dr * dr + dc * dc <= reach * reach + 1e-9
+    return dr[keep], dc[keep]
+
+
 def _footprint_ok(costmap: "Costmap", pts: np.ndarray, robot_xy: tuple[float, float]
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For each footprint centre in ``pts``: (allowed, inside the map, clear of occupied cells)."""
@@ -44,19 +55,20 @@ def _footprint_ok(costmap: "Costmap", pts: np.ndarray, robot_xy: tuple[float, fl
     cell = g.cell_size_m
     rows, cols = g.cell_of(pts[:, 0], pts[:, 1])
     inside = g.contains(rows, cols)
-    # Footprint cells of every sample: the cells whose centre lies within the radius, less half a cell.
-    reach = max(cfg.robot_radius_m - cell / 2.0, 0.0) / cell
-    k = int(np.floor(reach))
-    dr, dc = np.mgrid[-k:k + 1, -k:k + 1]
-    keep = dr * dr + dc * dc <= reach * reach + 1e-9
-    fr = rows[:, None] + dr[keep][None, :]
-    fc = cols[:, None] + dc[keep][None, :]
-    in_grid = g.contains(fr, fc)
+    dr, dc = _footprint_offsets(cfg.robot_radius_m, cell)
+    fr = rows[:, None] + dr[None, :]
+    fc = cols[:, None] + dc[None, :]
+    in_grid = (fr >= 0) & (fr < g.height) & (fc >= 0) & (fc < g.width)
     seen_free = np.zeros(fr.shape, dtype=bool)
     seen_free[in_grid] = costmap.classes[fr[in_grid], fc[in_grid]] == FREE
-    cx, cy = g.centre_of(fr, fc)
-    under_robot = np.hypot(cx - robot_xy[0], cy - robot_xy[1]) <= cfg.robot_radius_m + cfg.clearance_m
-    unseen_ok = (seen_free | under_robot).all(axis=1)
+    unseen_ok = seen_free.all(axis=1)
+    standing = cfg.robot_radius_m + cfg.clearance_m
+    near_robot = np.flatnonzero(~unseen_ok & (np.hypot(pts[:, 0] - robot_xy[0], pts[:, 1] - robot_xy[1])
+                                              <= standing + cfg.robot_radius_m + cell))
+    if len(near_robot):  # cells under the robot's own footprint count as seen
+        cx, cy = g.centre_of(fr[near_robot], fc[near_robot])
+        under = np.hypot(cx - robot_xy[0], cy - robot_xy[1]) <= standing
+        unseen_ok[near_robot] = (seen_free[near_robot] | under).all(axis=1)
     r, c = np.where(inside, rows, 0), np.where(inside, cols, 0)
     near_m = costmap.occupied_distance_m[r, c]
     here_rc = g.cell_of(robot_xy[0], robot_xy[1])
@@ -84,7 +96,7 @@ def free_ahead(costmap: "Costmap", path: Polyline, s_from_m: float, robot_xy: tu
     if s_end <= s_from_m:
         return FreeAhead(0.0)
     s = np.append(np.arange(s_from_m, s_end, step), s_end)
-    pts = np.array([path.point_at(float(v)) for v in s])
+    pts = path.points_at(s)
     return _first_bad(s, pts, *_footprint_ok(costmap, pts, robot_xy), step)
 
 

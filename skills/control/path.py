@@ -57,6 +57,12 @@ class Polyline:
             return self.starts[k].copy()
         return self.starts[k] + self.deltas[k] * ((s - self.s_start[k]) / self.seg_len[k])
 
+    def points_at(self, s_m: np.ndarray) -> np.ndarray:
+        """Points at many arc lengths at once (clamped to the path), (N, 2)."""
+        s = np.clip(np.asarray(s_m, dtype=float), 0.0, self.length_m)
+        knots = np.append(self.s_start, self.length_m)
+        return np.stack([np.interp(s, knots, self.points[:, 0]), np.interp(s, knots, self.points[:, 1])], axis=1)
+
     def project(self, xy: np.ndarray, s_min_m: float = 0.0, s_max_m: float = np.inf,
                 tie_m: float = 1e-3) -> Projection:
         """Nearest path point whose arc length lies in [s_min_m, s_max_m].
