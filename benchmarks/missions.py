@@ -19,17 +19,20 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from bus import BusConfig  # noqa: E402
-from sim.scenario import CameraCover, ScenarioConfig, run_scenario  # noqa: E402
+from sim.scenario import CameraCover, CameraCoverNear, ScenarioConfig, run_scenario  # noqa: E402
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "missions" / "scenarios"
 # Scenarios whose right outcome is a clean failure, and the words the reason must contain.
 EXPECT_FAILURE = {"unreachable": "no path", "closed_pen": "no path"}
-COVERS = {"camera_covered": (CameraCover(15.0, 2.0),), "wall_facing": (CameraCover(39.0, 7.0),)}
+# camera_covered: the lens covered for 2 s mid-drive; wall_facing: for 12 s (longer than the tracking guard
+# waits) as the robot enters the plain alcove, so recovery must back up on odometry.
+COVERS = {"camera_covered": lambda: (CameraCover(15.0, 2.0),),
+          "wall_facing": lambda: (CameraCoverNear(4.9, 0.0, 0.3, 12.0),)}
 
 
 def run(name: str, width: int = 640, height: int = 480):
     cfg = ScenarioConfig(str(SCENARIOS / f"{name}.yaml"), width=width, height=height, pose_source="slam",
-                         covers=COVERS.get(name, ()), max_sim_s=240.0, publish=False,
+                         covers=COVERS[name]() if name in COVERS else (), max_sim_s=240.0, publish=False,
                          bus=BusConfig(multicast_scouting=False, gossip_scouting=False))
     summary, _ = run_scenario(cfg)
     return name, summary
