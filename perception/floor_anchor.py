@@ -54,9 +54,12 @@ class FloorAnchor:
         yaw = math.atan2(forward[1], forward[0])
         R_fixed = rot_z(yaw) @ floor.R_floor_camera
         delta_R = R_fixed @ R_slam.T
-        angle = math.acos(max(-1.0, min(1.0, (np.trace(delta_R) - 1.0) / 2.0)))
         delta_z = floor.camera_height_m - float(T_map_camera[2, 3])
-        if angle > self.max_rad or abs(delta_z) > self.max_m:
+        # Plausible means close to the correction in force: SLAM's own drift may grow without bound
+        # over a long drive (the correction with it), but the floor does not jump between two fits.
+        change = delta_R @ self.delta_R.T
+        angle = math.acos(max(-1.0, min(1.0, (np.trace(change) - 1.0) / 2.0)))
+        if angle > self.max_rad or abs(delta_z - self.delta_z_m) > self.max_m:
             self.misses += 1  # an implausible fit (a table top, a ramp): do not trust it
             return
         self.delta_R, self.delta_z_m = delta_R, delta_z

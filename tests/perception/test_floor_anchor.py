@@ -54,3 +54,34 @@ def test_without_a_floor_in_view_the_last_correction_is_kept():
     T[:3, :3] = R_BODY_OPTICAL
     out = anchor.correct(frame, T)
     assert np.allclose(out, T) and anchor.misses == 1
+
+
+def test_slam_height_drift_that_grows_past_the_jump_limit_is_still_followed():
+    """A long drive: SLAM's height drifts 5 cm at a time up to 40 cm; the floor keeps the pose on it."""
+    world = load_world("lab")
+    intr = D455_640x480.scaled(320, 240)
+    dyn = Sk8oDynamics(RobotParams(), world.start_pose, seed=0)
+    T_world_camera = dyn.T_world_camera()
+    frame = Renderer(world, intr, seed=0).render(T_world_camera)
+    T_true = invert_transform(world.T_world_map()) @ T_world_camera
+    anchor = FloorAnchor(every_n_frames=1)
+    for k in range(1, 9):
+        T_slam = T_true.copy()
+        T_slam[2, 3] += 0.05 * k
+        fixed = anchor.correct(frame, T_slam)
+        assert abs(fixed[2, 3] - T_true[2, 3]) < 0.01, f"drift {0.05 * k:.2f} m"
+
+
+def test_a_fit_that_jumps_away_from_the_correction_in_force_is_not_trusted():
+    world = load_world("lab")
+    intr = D455_640x480.scaled(320, 240)
+    dyn = Sk8oDynamics(RobotParams(), world.start_pose, seed=0)
+    T_world_camera = dyn.T_world_camera()
+    frame = Renderer(world, intr, seed=0).render(T_world_camera)
+    T_true = invert_transform(world.T_world_map()) @ T_world_camera
+    anchor = FloorAnchor(every_n_frames=1)
+    anchor.correct(frame, T_true)
+    jumped = T_true.copy()
+    jumped[2, 3] -= 0.3  # SLAM itself jumps 30 cm in one frame: the floor cannot explain that
+    anchor.correct(frame, jumped)
+    assert anchor.misses == 1
