@@ -38,7 +38,12 @@ class ClockTimeout(py_trees.decorators.Decorator):
 
 
 class Rate(py_trees.behaviour.Behaviour):
-    """Ticks its child at most once per period; in between it reports the child's last status."""
+    """Ticks its child at most once per period; in between it reports the child's last status.
+
+    On a skipped tick the child is not ticked at all, so it produces nothing: a driving skill under
+    `rate` sends no command on those ticks, which the executive turns into zero (the robot would
+    stutter). `rate` is for planning, checks and logging, not for `follow_carrot` or `back_up`.
+    """
 
     def __init__(self, name: str, child: py_trees.behaviour.Behaviour, ctx: ExecutiveContext,
                  period_s: float) -> None:
@@ -65,6 +70,10 @@ class Rate(py_trees.behaviour.Behaviour):
         if self.status != Status.RUNNING:
             self.stop(self.status)
         yield self
+
+    def update(self) -> Status:
+        """Not used: ``tick`` decides; py_trees requires every behaviour to define it."""
+        return self.status
 
     def stop(self, new_status: Status = Status.INVALID) -> None:
         if new_status == Status.INVALID and self.decorated.status != Status.INVALID:

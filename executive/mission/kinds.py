@@ -80,7 +80,9 @@ _KIND_LIST = [
                     doc="tick the child at most this often"),
               Param("period_s", "float", unit="s", min=0.0667, max=3600.0,
                     doc="or: tick the child at most once per period"),),
-             ("child",), "Tick a child at most at a given rate; between ticks it keeps its last status.",
+             ("child",), "Tick a child at most at a given rate; between ticks it keeps its last status. On "
+                         "skipped ticks the child produces nothing - a driving skill would send zero - so use it "
+                         "for planning, checks and logs, not for follow_carrot or back_up.",
              check=_check_rate),
     KindSpec("recovery", "decorator",
              (Param("attempts", "int", default=3, min=1, max=100,
