@@ -43,7 +43,7 @@ class Intrinsics:
         )
 
 
-# The thesis' D455 at 640x480 (SEED.md). Distortion order is OpenCV's (k1, k2, p1, p2, k3).
+# The thesis' D455 at 640x480. Distortion order is OpenCV's (k1, k2, p1, p2, k3).
 D455_640x480 = Intrinsics(
     width=640,
     height=480,

@@ -1,7 +1,7 @@
 """The bus envelope: stamp, per-topic sequence number and sender, carried in the Zenoh attachment.
 
 Keeping it out of the payload lets Foxglove well-known messages travel unchanged while every message
-still has a stamp and a sequence number (DESIGN.md section 4).
+still has a stamp and a sequence number (docs/architecture.md, Messages).
 """
 
 from __future__ import annotations

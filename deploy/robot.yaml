@@ -1,5 +1,5 @@
 # sk8o robot config: how the robot side runs (the mission YAML says what it does).
-# Every key is optional; the values shown are the defaults (the thesis' SK8O, SEED.md).
+# Every key is optional; the values shown are the defaults (the thesis' SK8O).
 # Check it with:  python3 -c "from robot.config import load_robot_config as l; print(l('robot.yaml'))"
 
 robot: sk8o                     # keys are sk8o/<robot>/...

@@ -1,6 +1,6 @@
 """Floor plane from a depth image, and the rotation that levels the camera onto it.
 
-The map frame (DESIGN.md section 5) is floor-aligned: z up, x forward along the camera's
+The map frame (docs/architecture.md, Frames and units) is floor-aligned: z up, x forward along the camera's
 initial heading. Its roll and pitch come from the floor normal seen in the first frames.
 Two estimators:
 

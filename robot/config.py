@@ -1,7 +1,7 @@
 """The robot's system YAML: camera, LCM link, reference scale, limits, Zenoh endpoints, robot name.
 
 Every value is checked before anything starts; an error names file:line:column, the key, what was
-expected and, for a misspelt key, the nearest valid one. Defaults are the thesis' values (SEED.md),
+expected and, for a misspelt key, the nearest valid one. Defaults are the thesis' values,
 so an empty file is a valid config for the real SK8O with a peer bus on loopback.
 """
 

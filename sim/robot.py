@@ -1,6 +1,6 @@
 """SK8O's physical parameters as the simulator uses them, from a robot YAML with defaults.
 
-Defaults look like the real robot (SEED.md): 0.32 m wide (footprint radius 0.16 m), the D455
+Defaults look like the real robot (the thesis): 0.32 m wide (footprint radius 0.16 m), the D455
 0.45 m above the floor looking forward and about 10 degrees down. The lag and pitch numbers
 describe the LQR-balanced response to velocity and yaw-rate references.
 """

@@ -1,4 +1,4 @@
-# SK8O as the simulator models it (defaults match sim.robot.RobotParams; SEED.md numbers).
+# SK8O as the simulator models it (defaults match sim.robot.RobotParams; the thesis' numbers).
 width_m: 0.32
 radius_m: 0.16
 body_height_m: 0.60

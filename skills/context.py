@@ -1,7 +1,7 @@
 """What skills share during a tick: inputs, time, blackboard and the outputs they produce.
 
 Skills write their command, path and perception requests here; the executive publishes them after the
-tick. A tick that sets no command sends zero: the safe default (DESIGN.md section 7).
+tick. A tick that sets no command sends zero: the safe default (docs/architecture.md, Safety).
 """
 
 from __future__ import annotations

@@ -2,7 +2,8 @@
 
 A tick sees only an `InputSnapshot`: the newest pose, tracking state, grid, floor and perception
 status, plus the operator commands that arrived since the last tick. Skills never read the bus, so a
-tick is a function of (snapshot, clock, tree state) and a recording can reproduce it (DESIGN.md s6).
+tick is a function of (snapshot, clock, tree state) and a recording can reproduce it
+(docs/architecture.md, Time and determinism).
 """
 
 from __future__ import annotations

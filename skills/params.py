@@ -1,6 +1,6 @@
 """Parameters that several skills share, and the robot limits they are checked against.
 
-Limits follow SEED.md: forward speed <= 0.25 m/s, yaw rate <= 30 deg/s, replanning every 1.5 s, mapping
+Limits follow the thesis on the robot: forward speed <= 0.25 m/s, yaw rate <= 30 deg/s, replanning every 1.5 s, mapping
 while stationary for 7.5 s (5 mapping periods), carrot circle 0.5 m, pose stale after 0.3 s. Each skill
 declares its own parameters next to its class in skills/<name>.py.
 """

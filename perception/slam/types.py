@@ -2,7 +2,7 @@
 
 A tracker works in its own map frame: the first camera pose it accepts is the identity (as in
 ORB-SLAM). ``T_map_camera`` maps camera optical coordinates (x right, y down, z forward) into that
-frame. The floor-aligned map of DESIGN.md section 5 is made on top of this by the perception node.
+frame. The floor-aligned map (docs/architecture.md, Frames and units) is made on top of this by the perception node.
 """
 
 from __future__ import annotations
