@@ -38,3 +38,21 @@ def test_scan_until_stops_after_the_asked_time(mission_recording):
     rec = scan(mission_recording, ["executive/tree"], until_s=5.0)
     assert rec.messages and all(rec.rel_s(r.log_time_ns) <= 5.0 for r in rec.messages)
     assert rec.duration_s < 5.2
+
+
+def test_a_recording_with_lz4_chunks_scans_like_the_mcap_reader(tmp_path):
+    """Other tools write lz4 chunks (the mcap CLI's default): the scan must read them, not crash."""
+    from mcap.writer import CompressionType, Writer
+
+    path = tmp_path / "lz4.mcap"
+    with open(path, "wb") as f:
+        writer = Writer(f, compression=CompressionType.LZ4, chunk_size=256)
+        writer.start()
+        schema = writer.register_schema("raw", "jsonschema", b"{}")
+        channel = writer.register_channel("log", "json", schema)
+        for i in range(50):
+            writer.add_message(channel, log_time=i * 1000, publish_time=i * 1000, data=b'{"i": %d}' % i,
+                               sequence=i)
+        writer.finish()
+    rec = scan(path, ["log"])
+    assert [r.data for r in rec.messages] == [b'{"i": %d}' % i for i in range(50)]
