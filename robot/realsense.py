@@ -109,10 +109,12 @@ class RealSenseSource:
     # --- opening --------------------------------------------------------------------------
     def start(self) -> "RealSenseSource":
         try:
-            import pyrealsense2 as rs
+            from robot.rs_import import import_pyrealsense2
+
+            rs = import_pyrealsense2()
         except ImportError as exc:
             raise RealSenseError(f"pyrealsense2 is not usable ({exc}); install the robot extra: "
-                                 "python3 -m pip install -e '.[robot]' (it needs libusb-1.0)") from exc
+                                 "python3 -m pip install -e '.[robot]'") from exc
         self._rs = rs
         s = self.settings
         config = rs.config()

@@ -50,8 +50,9 @@ def write_recording(path: str | Path, frames: Iterable[RgbdFrame], fps: int = 15
     stamps each frame with its arrival time, and real-time playback follows those stamps, so
     ``paced`` feeds the frames at ``fps`` on the wall clock (unpaced, they would replay as one burst).
     """
-    import pyrealsense2 as rs
+    from robot.rs_import import import_pyrealsense2
 
+    rs = import_pyrealsense2()
     frames = list(frames)
     if not frames:
         raise RecordingWriteError("no frames to record")

@@ -25,7 +25,9 @@ def test_bridge_refuses_a_config_with_an_out_of_range_scale(tmp_path, capsys):
 
 
 def test_realsense_without_a_camera_exits_2_with_the_reason(capsys):
-    import pyrealsense2 as rs
+    from robot.rs_import import import_pyrealsense2
+
+    rs = import_pyrealsense2()
 
     if len(rs.context().query_devices()) > 0:
         pytest.skip("a RealSense is connected to this machine")

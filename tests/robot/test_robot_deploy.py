@@ -47,7 +47,9 @@ def spawn(*args: str) -> subprocess.Popen:
 
 
 def test_missing_camera_stops_the_robot_side_with_the_reason_and_no_fallback():
-    import pyrealsense2 as rs
+    from robot.rs_import import import_pyrealsense2
+
+    rs = import_pyrealsense2()
 
     if len(rs.context().query_devices()) > 0:
         pytest.skip("a RealSense is connected to this machine")

@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 
 try:  # CI must run these: a missing library is an error with its fix, not a skip
-    import pyrealsense2  # noqa: F401
+    from robot.rs_import import import_pyrealsense2
+
+    import_pyrealsense2()
 except ImportError as exc:
-    raise ImportError(f"pyrealsense2 does not load ({exc}): pip install -e '.[robot]' and "
-                      "apt-get install libusb-1.0-0") from exc
+    raise ImportError(f"pyrealsense2 does not load ({exc}): pip install -e '.[robot]'") from exc
 
 from bus import Node
 from bus.camera import D455_640x480
@@ -103,7 +104,7 @@ def test_recording_reaches_camera_rgbd_on_the_bus(bus_pair, recording):
 
 
 def test_no_camera_connected_is_a_clear_error():
-    import pyrealsense2 as rs
+    rs = import_pyrealsense2()
 
     if len(rs.context().query_devices()) > 0:
         pytest.skip("a RealSense is connected to this machine")
