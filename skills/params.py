@@ -1,22 +1,23 @@
 """Parameters that several skills share, and the robot limits they are checked against.
 
-Limits follow the thesis on the robot: forward speed <= 0.25 m/s, yaw rate <= 30 deg/s, replanning every 1.5 s, mapping
-while stationary for 7.5 s (5 mapping periods), carrot circle 0.5 m, pose stale after 0.3 s. Each skill
-declares its own parameters next to its class in skills/<name>.py.
+Limits follow the thesis on the robot: forward speed <= 0.25 m/s, yaw rate <= 30 deg/s, replanning
+every 1.5 s, mapping while stationary for 7.5 s (5 mapping periods), carrot circle 0.5 m, pose stale
+after 0.3 s. Each skill declares its own parameters next to its class in skills/<name>.py.
 """
 
 from __future__ import annotations
 
+from skills.planning.planner import PLANNERS
 from skills.spec import Param
 
-__all__ = ["ALLOW_UNKNOWN", "CLEARANCE", "COSTMAP_PARAMS", "INFER_GAP", "INFLATION", "ROBOT_RADIUS", "SHADOW_REACH", "MAX_SPEED_MPS", "MAX_YAW_RATE_DPS", "PLANNER", "PLANNERS", "TOLERANCE",
+__all__ = ["ALLOW_UNKNOWN", "CLEARANCE", "COSTMAP_PARAMS", "INFER_GAP", "INFLATION", "MAX_SPEED_MPS",
+           "MAX_YAW_RATE_DPS", "PLANNER", "PLANNERS", "ROBOT_RADIUS", "SHADOW_REACH", "TOLERANCE",
            "goal_param"]
 
 MAX_SPEED_MPS = 0.25
 """Robot forward speed limit (thesis: velocity reference 8 = 25 cm/s)."""
 MAX_YAW_RATE_DPS = 30.0
 """Robot yaw-rate limit (thesis: yaw-rate reference 1.0 = 30 deg/s; SLAM loses tracking above it)."""
-PLANNERS = ("bfs", "astar")
 
 
 def goal_param(doc: str) -> Param:
