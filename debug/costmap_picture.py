@@ -110,6 +110,8 @@ def draw_costmap_at(recording: Path, t_s: float, out: Path, window_m: float = 6.
         raise NoCostmapError(f"{recording}: no grid, pose, path or tree messages")
     t0 = rec.start_ns
     until = t0 + int(t_s * 1e9)
+    if rec.end_ns < until:  # the scan stops at the first message after t: none came, the file ended
+        raise NoCostmapError(f"{recording}: the recording ends at t = {rec.duration_s:.1f} s, before {t_s:.1f} s")
     grid_rec = _latest(messages, "map/grid", until)
     pose = _pose(messages, until)
     if grid_rec is None or pose is None:

@@ -63,3 +63,9 @@ def test_costmap_picture_shows_the_layers_the_path_and_the_free_distance(mission
 def test_costmap_picture_before_any_grid_is_a_clear_error(mission_recording, tmp_path, capsys):
     assert sk8o(["plot", str(mission_recording), "--costmap-at", "0.0", "-o", str(tmp_path / "x.png")]) == 2
     assert "no grid and pose at or before t = 0.0 s" in capsys.readouterr().err
+
+
+def test_costmap_picture_after_the_recording_ends_is_a_clear_error(mission_recording, tmp_path, capsys):
+    assert sk8o(["plot", str(mission_recording), "--costmap-at", "9999", "-o", str(tmp_path / "x.png")]) == 2
+    assert "the recording ends at t = " in capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()
