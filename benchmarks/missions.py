@@ -26,13 +26,12 @@ SCENARIOS = Path(__file__).resolve().parents[1] / "missions" / "scenarios"
 EXPECT_FAILURE = {"unreachable": "no path", "closed_pen": "no path"}
 # camera_covered: the lens covered for 2 s mid-drive; wall_facing: for 12 s (longer than the tracking guard
 # waits) as the robot enters the plain alcove, so recovery must back up on odometry.
-COVERS = {"camera_covered": lambda: (CameraCover(15.0, 2.0),),
-          "wall_facing": lambda: (CameraCoverNear(4.9, 0.0, 0.3, 12.0),)}
+COVERS = {"camera_covered": (CameraCover(15.0, 2.0),), "wall_facing": (CameraCoverNear(4.9, 0.0, 0.3, 12.0),)}
 
 
 def run(name: str, width: int = 640, height: int = 480):
     cfg = ScenarioConfig(str(SCENARIOS / f"{name}.yaml"), width=width, height=height, pose_source="slam",
-                         covers=COVERS[name]() if name in COVERS else (), max_sim_s=240.0, publish=False,
+                         covers=COVERS.get(name, ()), max_sim_s=240.0, publish=False,
                          bus=BusConfig(multicast_scouting=False, gossip_scouting=False))
     summary, _ = run_scenario(cfg)
     return name, summary

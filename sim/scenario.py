@@ -13,6 +13,7 @@ motors get zero from then on) and ends the run ``CONTACT_STOP_S`` later, so the 
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import time
@@ -247,6 +248,7 @@ class ScenarioRunner:
         violations: list[str] = []
         tracking_ok = True
         max_steps = int(cfg.max_sim_s / PERIOD_S)
+        covers = copy.deepcopy(cfg.covers)  # a cover that triggers at a place keeps that state per run
         frame_no = 0
         contacts = 0
         stop_ns: int | None = None  # set by the first contact: the run ends then
@@ -257,7 +259,7 @@ class ScenarioRunner:
             self.clock.set_ns(now)
             t_s = now / 1e9
             frame_no += 1
-            if any(c.active(t_s, truth.robot_map[:2]) for c in cfg.covers):
+            if any(c.active(t_s, truth.robot_map[:2]) for c in covers):
                 frame = RgbdFrame(np.zeros_like(frame.colour), np.zeros_like(frame.depth_mm),
                                   frame.intrinsics, frame.stamp_ns, frame.frame_index)
             if cfg.record_camera_every and frame_no % cfg.record_camera_every == 0:

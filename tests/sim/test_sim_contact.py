@@ -156,3 +156,17 @@ def test_a_mission_without_contact_says_so(tmp_path):
     lines = {line[:12].strip(): line[13:] for line in proc.stdout.splitlines()}
     assert lines["contact"] == "none"
     assert lines["path driven"] == "0.00 m, no goal"
+
+
+def test_a_cover_that_triggers_at_a_place_does_not_carry_over_between_runs_of_one_config():
+    from bus import BusConfig
+    from sim.scenario import CameraCoverNear, ScenarioConfig, run_scenario
+
+    cover = CameraCoverNear(0.0, 0.0, 1.0, 0.5)  # the robot starts there: covered at once
+    cfg = ScenarioConfig(str(Path(__file__).resolve().parents[2] / "missions" / "reach_goal.yaml"), width=160,
+                         height=120, pose_source="slam", max_sim_s=1.0, covers=(cover,), publish=False,
+                         bus=BusConfig(multicast_scouting=False, gossip_scouting=False))
+    first, _ = run_scenario(cfg)
+    second, _ = run_scenario(cfg)
+    assert cover.start_s is None, "the config itself is not changed by a run"
+    assert first.time_tracking_lost_s == second.time_tracking_lost_s > 0.0
