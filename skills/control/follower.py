@@ -137,11 +137,6 @@ class CarrotFollower:
         self._fresh = True
         self._turning = False
 
-    @property
-    def progress_m(self) -> float:
-        """Arc length along the current path up to the robot's projection."""
-        return self._s_m
-
     def update(self, pose_xy_yaw: tuple[float, float, float], path_xy: np.ndarray,
                dt_s: float, check: FootprintCheck | None = None) -> Command:
         """Command for the robot at ``pose_xy_yaw`` (map frame) following ``path_xy`` (N, 2).

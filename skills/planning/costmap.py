@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from bus.gridmap import FREE, OCCUPIED, UNKNOWN, GridGeometry, classify
+from bus.gridmap import OCCUPIED, UNKNOWN, GridGeometry, classify
 from skills.planning.result import PlanningError
 
 ROBOT_RADIUS_M = 0.16
@@ -77,10 +77,6 @@ class Costmap:
     inside_outline: np.ndarray  # inside the convex hull of the occupied and inferred cells
     occupied_distance_m: np.ndarray  # cell centre -> nearest occupied or inferred cell centre
     config: CostmapConfig
-
-    @property
-    def known_free(self) -> np.ndarray:
-        return (self.classes == FREE) & ~self.blocked
 
     @property
     def keep_out_m(self) -> float:

@@ -32,6 +32,7 @@ class ScriptedRobot:
     overrides: tuple[str, ...] = ()
     _seq: dict[str, int] = field(default_factory=dict)
     _grid: GridView | None = None
+    _last_pose: Received | None = None  # held while tracking is lost: the pose goes stale
     _speed: float = 0.0
     _yaw_rate: float = 0.0
     commands: list[tuple[float, float]] = field(default_factory=list)
@@ -72,8 +73,6 @@ class ScriptedRobot:
         if "slam/pose" in latest:
             self._last_pose = latest["slam/pose"]
         return InputSnapshot(now_ns=self.now_ns, latest=latest, grid=self._grid)
-
-    _last_pose: Received | None = None
 
     def tick(self) -> TickResult:
         """Advance one control period: the robot moves on the last command, then the executive ticks."""

@@ -20,13 +20,17 @@ def _tilt_and_height(T: np.ndarray) -> tuple[float, float, float]:
     return pitch, roll, float(T[2, 3])
 
 
-def test_drifted_slam_pose_gets_the_floor_tilt_and_height_back():
+def _lab_view(width: int = 320, height: int = 240):
+    """A rendered frame at the lab's start pose and that pose in the map frame (the truth)."""
     world = load_world("lab")
-    intr = D455_640x480.scaled(320, 240)
     dyn = Sk8oDynamics(RobotParams(), world.start_pose, seed=0)
     T_world_camera = dyn.T_world_camera()
-    frame = Renderer(world, intr, seed=0).render(T_world_camera)
-    T_true = invert_transform(world.T_world_map()) @ T_world_camera
+    frame = Renderer(world, D455_640x480.scaled(width, height), seed=0).render(T_world_camera)
+    return frame, invert_transform(world.T_world_map()) @ T_world_camera
+
+
+def test_drifted_slam_pose_gets_the_floor_tilt_and_height_back():
+    frame, T_true = _lab_view()
     drift = np.eye(4)
     drift[:3, :3] = rot_y(math.radians(0.6))  # 0.6 deg of pitch drift about the map's y axis
     T_slam = drift @ T_true
@@ -58,12 +62,7 @@ def test_without_a_floor_in_view_the_last_correction_is_kept():
 
 def test_slam_height_drift_that_grows_past_the_jump_limit_is_still_followed():
     """A long drive: SLAM's height drifts 5 cm at a time up to 40 cm; the floor keeps the pose on it."""
-    world = load_world("lab")
-    intr = D455_640x480.scaled(320, 240)
-    dyn = Sk8oDynamics(RobotParams(), world.start_pose, seed=0)
-    T_world_camera = dyn.T_world_camera()
-    frame = Renderer(world, intr, seed=0).render(T_world_camera)
-    T_true = invert_transform(world.T_world_map()) @ T_world_camera
+    frame, T_true = _lab_view()
     anchor = FloorAnchor(every_n_frames=1)
     for k in range(1, 9):
         T_slam = T_true.copy()
@@ -73,12 +72,7 @@ def test_slam_height_drift_that_grows_past_the_jump_limit_is_still_followed():
 
 
 def test_a_fit_that_jumps_away_from_the_correction_in_force_is_not_trusted():
-    world = load_world("lab")
-    intr = D455_640x480.scaled(320, 240)
-    dyn = Sk8oDynamics(RobotParams(), world.start_pose, seed=0)
-    T_world_camera = dyn.T_world_camera()
-    frame = Renderer(world, intr, seed=0).render(T_world_camera)
-    T_true = invert_transform(world.T_world_map()) @ T_world_camera
+    frame, T_true = _lab_view()
     anchor = FloorAnchor(every_n_frames=1)
     anchor.correct(frame, T_true)
     jumped = T_true.copy()
