@@ -13,6 +13,11 @@ from abc import ABC, abstractmethod
 
 NS_PER_S = 1_000_000_000
 
+# A message or a data timestamp further ahead of the receiver's clock than this is invalid, not
+# fresh: clock skew between machines (or a faulty sender) must never make old data look new.
+# Freshness itself is judged on the receiver's clock at receipt (docs/architecture.md, Time).
+FUTURE_STAMP_TOLERANCE_S = 0.5
+
 
 def seconds(ns: int) -> float:
     return ns / NS_PER_S
@@ -99,3 +104,23 @@ class ReplayClock(SimClock):
         with self._cond:
             self._now_ns = int(now_ns)
             self._cond.notify_all()
+
+
+class OffsetWallClock(WallClock):
+    """Live time shifted by a fixed offset: a node whose clock runs ``offset_s`` off the machine's.
+
+    Fault injection and multi-machine tests (`sk8o node NAME --clock-offset S`): the node stamps,
+    times and judges freshness on this clock, exactly as a node on a machine with a skewed clock.
+    It is still live time, so the node judges stamps like any WallClock node.
+    """
+
+    def __init__(self, offset_s: float = 0.0) -> None:
+        import math
+
+        if not math.isfinite(offset_s):
+            raise ValueError(f"clock offset must be finite, got {offset_s}")
+        self.offset_s = float(offset_s)
+        self.offset_ns = nanoseconds(offset_s)
+
+    def now_ns(self) -> int:
+        return time.time_ns() + self.offset_ns

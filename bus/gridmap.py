@@ -8,6 +8,7 @@ published without transposing.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -121,8 +122,38 @@ class BadGridError(ValueError):
     """A grid message that does not describe a float32 log-odds grid."""
 
 
+# Limits on what a grid message may describe (docs/architecture.md, Trust on the bus). A grid
+# beyond them is refused before its cells are touched: a valid but huge map would stall the
+# executive, and a non-finite or far-away origin would put the robot nowhere.
+MAX_GRID_CELLS = 1_000_000  # e.g. 100 x 100 m at 10 cm, 50 x 50 m at 5 cm
+MIN_CELL_SIZE_M = 0.005
+MAX_CELL_SIZE_M = 2.0
+MAX_ORIGIN_M = 10_000.0
+
+
+def check_grid_geometry(msg) -> None:
+    """BadGridError unless the message's size, cell size, origin and orientation are sane."""
+    width = msg.column_count
+    cells = len(msg.data) // 4
+    if cells > MAX_GRID_CELLS:
+        raise BadGridError(f"grid of {cells} cells is above the limit of {MAX_GRID_CELLS}")
+    cx, cy = msg.cell_size.x, msg.cell_size.y
+    if not (math.isfinite(cx) and math.isfinite(cy) and MIN_CELL_SIZE_M <= cx <= MAX_CELL_SIZE_M):
+        raise BadGridError(f"grid cell size {cx} x {cy} m is not in [{MIN_CELL_SIZE_M}, {MAX_CELL_SIZE_M}] m")
+    p = msg.pose.position
+    if not all(math.isfinite(v) and abs(v) <= MAX_ORIGIN_M for v in (p.x, p.y, p.z)):
+        raise BadGridError(f"grid origin ({p.x}, {p.y}, {p.z}) is not finite or beyond {MAX_ORIGIN_M:g} m")
+    q = msg.pose.orientation
+    unset = (q.x, q.y, q.z, q.w) == (0.0, 0.0, 0.0, 0.0)
+    if not unset and not (abs(abs(q.w) - 1.0) < 1e-6 and max(abs(q.x), abs(q.y), abs(q.z)) < 1e-6):
+        raise BadGridError("grid must be axis-aligned with the map (identity orientation)")
+    if width > MAX_GRID_CELLS:
+        raise BadGridError(f"grid of {width} columns is above the limit of {MAX_GRID_CELLS} cells")
+
+
 def msg_to_grid(msg) -> tuple[np.ndarray, GridGeometry]:
-    """Inverse of :func:`grid_to_msg`; raises :class:`BadGridError` on an inconsistent message."""
+    """Inverse of :func:`grid_to_msg`; raises :class:`BadGridError` on an inconsistent or insane message."""
+    check_grid_geometry(msg)
     fields = {f.name: f for f in msg.fields}
     if LOGODDS_FIELD not in fields or msg.cell_stride != 4 or msg.column_count <= 0:
         raise BadGridError("grid must have one float32 'log_odds' field with cell_stride 4")

@@ -4,6 +4,14 @@ A `Bus` owns one Zenoh session (several nodes in one process share it). A `Node`
 publishers and subscribers and a liveliness token. Decoding goes through the topic registry; a bad
 payload or an exception in a callback is caught, logged once per topic, counted in `node.stats()` and
 dropped: it never kills the node, and good messages keep flowing.
+
+Nothing on the bus is trusted (docs/architecture.md, Trust on the bus):
+- every message says its type in its Zenoh encoding, and a receiver drops (and counts) a message whose
+  encoding is not the topic's registered type, before decoding it;
+- every message carries the receiver's clock at receipt (`Received.received_ns`), which is what
+  freshness is judged on; a node on live time drops a message stamped further in the future than
+  `FUTURE_STAMP_TOLERANCE_S`, and measures each sender's clock skew;
+- the counters are published on `diagnostics` (about 1 Hz) by every live node.
 """
 
 from __future__ import annotations
@@ -11,17 +19,20 @@ from __future__ import annotations
 import logging
 import signal
 import threading
+import time
 from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Callable, Generic, TypeVar
 
 import zenoh
+from foxglove_schemas_protobuf.Log_pb2 import Log
 from google.protobuf.message import DecodeError, Message
 
-from bus.clock import Clock, WallClock, nanoseconds
+from bus.clock import FUTURE_STAMP_TOLERANCE_S, Clock, WallClock, nanoseconds
 from bus.config import BusConfig
 from bus.envelope import BadEnvelopeError, Envelope
 from bus.envelope import pack as pack_envelope
+from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import Rate, Topic, key_expr, split_key, topic as lookup_topic
 
 log = logging.getLogger("sk8o.bus")
@@ -30,25 +41,63 @@ M = TypeVar("M", bound=Message)
 
 LIVELINESS_PREFIX = "@alive"
 
+# A sender whose stamps differ from this node's clock by more than this (smoothed) gets a warning
+# in the diagnostics and one `log` line: freshness is judged on receipt, but a skewed clock means
+# every data timestamp from that machine is off by as much.
+SKEW_WARN_S = 0.25
+DIAGNOSTICS_PERIOD_S = 1.0
+
 
 @dataclass(slots=True)
 class Received(Generic[M]):
-    """A decoded message with its envelope."""
+    """A decoded message with its envelope and the receiver's clock at receipt.
+
+    ``received_ns`` defaults to the stamp: a lockstep simulation or a rerun hands messages over on
+    the clock they were stamped with.
+    """
 
     topic: str
     msg: M
     stamp_ns: int
     seq: int
     sender: str
+    received_ns: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.received_ns is None:
+            self.received_ns = self.stamp_ns
 
 
 @dataclass
 class TopicStats:
+    """What happened to one topic in this node; the drops are counted by reason."""
+
     published: int = 0
     received: int = 0
     malformed: int = 0
+    wrong_type: int = 0
+    future_stamp: int = 0
+    refused: int = 0  # well-formed but refused by a check of its contents or its sender
     callback_errors: int = 0
     last_error: str = ""
+
+    @property
+    def dropped(self) -> int:
+        return self.malformed + self.wrong_type + self.future_stamp + self.refused
+
+
+@dataclass
+class SenderSkew:
+    """Smoothed (sender stamp - own clock at receipt) for one sender; includes the transport delay."""
+
+    skew_s: float = 0.0
+    samples: int = 0
+    warned: bool = False
+
+    def add(self, skew_s: float) -> None:
+        self.samples += 1
+        # An exponential average settles in ~10 messages and shrugs off one delayed message.
+        self.skew_s = skew_s if self.samples == 1 else 0.9 * self.skew_s + 0.1 * skew_s
 
 
 class BusOpenError(RuntimeError):
@@ -87,7 +136,19 @@ class Bus:
 
 
 def encoding_for(t: Topic) -> zenoh.Encoding:
+    """application/protobuf with the message's full name: the receiver checks it before decoding."""
     return zenoh.Encoding.APPLICATION_PROTOBUF.with_schema(t.type_name)
+
+
+_ENCODINGS: dict[str, str] = {}
+
+
+def expected_encoding(t: Topic) -> str:
+    """The encoding text a message of topic ``t`` must carry."""
+    text = _ENCODINGS.get(t.name)
+    if text is None:
+        text = _ENCODINGS[t.name] = str(encoding_for(t))
+    return text
 
 
 class Publisher(Generic[M]):
@@ -146,6 +207,8 @@ class LatestReader(Generic[M]):
         self._node = node
         self.topic = t
         self._sub = node.bus.session.declare_subscriber(node.bus.key(t.name), zenoh.handlers.RingChannel(1))
+        # Note: the receipt time of a ring-buffered sample is when it is taken, which can only make
+        # it look older than it is: never fresher.
         self._last: Received[M] | None = None
 
     def get(self) -> Received[M] | None:
@@ -170,6 +233,13 @@ class Node:
         self.bus = bus or Bus()
         self.clock = clock or WallClock()
         self._stats: dict[str, TopicStats] = defaultdict(TopicStats)
+        self._skews: dict[str, SenderSkew] = defaultdict(SenderSkew)
+        self._judges_stamps = isinstance(self.clock, WallClock)
+        self._future_tolerance_ns = nanoseconds(FUTURE_STAMP_TOLERANCE_S)
+        self.timer_overruns = 0  # timer calls that ran past the next deadline
+        self._started_ns = self.clock.now_ns()
+        self._diagnostics_started = False
+        self._reported_drops: dict[str, int] = {}
         self._logged_error: set[str] = set()
         self._publishers: dict[str, Publisher] = {}
         self._closables: list = []
@@ -193,17 +263,23 @@ class Node:
         return self.publisher(name).publish(msg, stamp_ns)
 
     # --- subscribing --------------------------------------------------------------------------
-    def subscribe(self, name: str, callback: Callable[[Received], None]) -> None:
+    def subscribe(self, name: str, callback: Callable[[Received], None], only_senders: bool = False) -> None:
         """Call ``callback(received)`` on a Zenoh thread for every good message of a topic.
 
         Exceptions in the callback are caught and counted; the callback must be quick (hand heavy
-        work to another thread) because it runs on the session's delivery thread.
+        work to another thread) because it runs on the session's delivery thread. ``only_senders``:
+        refuse (and count) messages from senders the registry does not list for the topic.
         """
         t = lookup_topic(name)
+        senders = t.senders if only_senders else ()
 
         def on_sample(sample: zenoh.Sample) -> None:
             received = self._decode(t, sample)
             if received is None:
+                return
+            if senders and received.sender not in senders:
+                self.refuse(t.name, f"sender '{received.sender}' may not publish {t.name} "
+                                    f"(allowed: {', '.join(senders)})")
                 return
             try:
                 callback(received)
@@ -221,8 +297,15 @@ class Node:
         return reader
 
     def _decode(self, t: Topic, sample: zenoh.Sample) -> Received | None:
+        received_ns = self.clock.now_ns()
         st = self._stats[t.name]
         st.received += 1
+        encoding = str(sample.encoding)
+        if encoding != expected_encoding(t):
+            st.wrong_type += 1
+            self._report(t.name, f"message of type '{encoding}' dropped: the topic carries "
+                                 f"'{expected_encoding(t)}'")
+            return None
         try:
             env = Envelope.decode(sample.attachment.to_bytes() if sample.attachment is not None else None)
             msg = t.message_type()
@@ -231,7 +314,20 @@ class Node:
             st.malformed += 1
             self._report(t.name, f"malformed message dropped: {exc}")
             return None
-        return Received(t.name, msg, env.stamp_ns, env.seq, env.sender)
+        if self._judges_stamps and env.sender != self.name:
+            ahead_ns = env.stamp_ns - received_ns
+            self._skews[env.sender or "?"].add(ahead_ns / 1e9)
+            if ahead_ns > self._future_tolerance_ns:
+                st.future_stamp += 1
+                self._report(t.name, f"message from '{env.sender}' stamped {ahead_ns / 1e9:.2f} s in the "
+                                     f"future dropped (tolerance {FUTURE_STAMP_TOLERANCE_S:g} s)")
+                return None
+        return Received(t.name, msg, env.stamp_ns, env.seq, env.sender, received_ns)
+
+    def refuse(self, topic_name: str, why: str) -> None:
+        """Count a well-formed message that a check of its contents or sender refused."""
+        self._stats[topic_name].refused += 1
+        self._report(topic_name, f"refused: {why}")
 
     def _report(self, topic_name: str, text: str) -> None:
         self._stats[topic_name].last_error = text
@@ -262,6 +358,8 @@ class Node:
                     self._report(f"timer:{label}", f"{type(exc).__name__}: {exc}")
                 deadline += period_ns
                 now = self.clock.now_ns()
+                if now > deadline:  # the call ran past the next deadline: an overrun
+                    self.timer_overruns += 1
                 # Far behind on live time (machine suspended, clock stepped): resynchronise instead
                 # of a burst of catch-up calls. Simulated time catches up call by call.
                 if isinstance(self.clock, WallClock) and deadline < now - 10 * period_ns:
@@ -272,12 +370,68 @@ class Node:
         self._threads.append(th)
         return th
 
+    # --- diagnostics ------------------------------------------------------------------------------
+    def skews(self) -> dict[str, float]:
+        """Smoothed clock skew per sender in seconds (live-time nodes only)."""
+        return {sender: sk.skew_s for sender, sk in sorted(self._skews.items())}
+
+    def diagnostics(self) -> m.NodeDiagnostics:
+        """This node's counters as a `diagnostics` message; warnings for skew and for new drops."""
+        now = self.clock.now_ns()
+        d = m.NodeDiagnostics(node=self.name, uptime_s=(now - self._started_ns) / 1e9,
+                              tick_overruns=self.overruns())
+        d.timestamp.FromNanoseconds(now)
+        for name, st in sorted(self._stats.items()):
+            d.topics.add(topic=name, published=st.published, received=st.received, malformed=st.malformed,
+                         wrong_type=st.wrong_type, future_stamp=st.future_stamp, refused=st.refused,
+                         callback_errors=st.callback_errors, last_error=st.last_error[:200])
+            dropped = st.dropped + st.callback_errors
+            if dropped > self._reported_drops.get(name, 0):
+                d.warnings.append(f"{name}: {dropped - self._reported_drops.get(name, 0)} dropped since the "
+                                  f"last report ({st.last_error[:120]})")
+                self._reported_drops[name] = dropped
+        for sender, sk in sorted(self._skews.items()):
+            d.skews.add(sender=sender, skew_s=sk.skew_s, samples=sk.samples)
+            d.max_abs_skew_s = max(d.max_abs_skew_s, abs(sk.skew_s))
+            if abs(sk.skew_s) > SKEW_WARN_S and sk.samples >= 5:
+                text = (f"clock skew: '{sender}' stamps are {sk.skew_s:+.2f} s from this node's clock "
+                        f"(warning above {SKEW_WARN_S:g} s)")
+                d.warnings.append(text)
+                if not sk.warned:
+                    sk.warned = True
+                    self._log_warning(text)
+        return d
+
+    def overruns(self) -> int:
+        """Periodic work that did not finish in its period (a node with its own measure overrides this)."""
+        return self.timer_overruns
+
+    def publish_diagnostics(self) -> None:
+        self.publish("diagnostics", self.diagnostics())
+
+    def start_diagnostics(self, period_s: float = DIAGNOSTICS_PERIOD_S) -> None:
+        """Publish `diagnostics` every ``period_s`` (live processes; a lockstep run publishes its own)."""
+        if not self._diagnostics_started:
+            self._diagnostics_started = True
+            self.every(period_s, self.publish_diagnostics, name="diagnostics")
+
+    def _log_warning(self, text: str) -> None:
+        """A warning in this process's log and on the bus's `log` topic."""
+        log.warning("%s: %s", self.name, text)
+        line = Log(level=Log.WARNING, message=text, name=self.name)
+        line.timestamp.FromNanoseconds(self.clock.now_ns())
+        try:
+            self.publish("log", line)
+        except Exception:  # noqa: BLE001 - a closing session must not turn a warning into an error
+            pass
+
     # --- lifecycle --------------------------------------------------------------------------------
     def stats(self) -> dict[str, dict[str, int | str]]:
         return {name: vars(st).copy() for name, st in sorted(self._stats.items())}
 
     def spin(self) -> None:
-        """Block until SIGINT/SIGTERM (or :meth:`stop`), then close."""
+        """Publish diagnostics and block until SIGINT/SIGTERM (or :meth:`stop`), then close."""
+        self.start_diagnostics()
         install_signal_handlers(self.stop_event)
         try:
             while not self.stop_event.wait(0.2):
@@ -323,5 +477,5 @@ def install_signal_handlers(stop: threading.Event) -> None:
     signal.signal(signal.SIGTERM, handler)
 
 
-__all__ = ["Bus", "Node", "Publisher", "LatestReader", "Received", "TopicStats", "install_signal_handlers",
-           "split_key"]
+__all__ = ["Bus", "Node", "Publisher", "LatestReader", "Received", "SKEW_WARN_S", "TopicStats",
+           "install_signal_handlers", "split_key"]

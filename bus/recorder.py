@@ -18,7 +18,7 @@ from typing import Callable, Iterable
 import zenoh
 
 from bus.envelope import BadEnvelopeError, Envelope
-from bus.node import Node
+from bus.node import Node, expected_encoding
 from bus.recording import McapRecordingWriter
 from bus_schemas.registry import TOPICS, split_key
 
@@ -35,6 +35,7 @@ class Recorder:
         self.writer = McapRecordingWriter(path, metadata={"robot": node.bus.robot, **(metadata or {})})
         self.flush_period_s = flush_period_s
         self.skipped = 0
+        self.wrong_type = 0  # messages whose encoding is not their topic's type: never written
         self._queue: queue.SimpleQueue = queue.SimpleQueue()
         self._stop = threading.Event()
         self._limit: tuple[int, threading.Event] | None = None
@@ -51,6 +52,11 @@ class Recorder:
             _, name = split_key(str(sample.key_expr))
             if name not in TOPICS or not self.wanted(name):
                 self.skipped += 1
+                return
+            if str(sample.encoding) != expected_encoding(TOPICS[name]):
+                # The channel's schema is the topic's: a foreign type would make the file undecodable.
+                self.wrong_type += 1
+                self.node._stats[name].wrong_type += 1
                 return
             att = sample.attachment.to_bytes() if sample.attachment is not None else None
             try:

@@ -34,6 +34,10 @@ class Topic:
     message_type: Type[Message]
     rate: Rate
     doc: str
+    # Sender (node) names whose messages the consumers that matter accept (empty: anyone). The
+    # name is not an identity (access control is, docs/security.md); this guards against a second
+    # mapper under another name or a replay fed into a live robot.
+    senders: tuple[str, ...] = ()
 
     @property
     def type_name(self) -> str:
@@ -47,12 +51,15 @@ _TOPICS = [
     Topic("perception/floor", m.FloorPlane, Rate.LATEST, "floor plane and camera->floor rotation"),
     Topic("perception/status", m.PerceptionStatus, Rate.LATEST, "mapping enabled/paused, timings"),
     Topic("perception/control", m.PerceptionControl, Rate.EVENT, "mapping pause/resume, floor init"),
-    Topic("map/grid", Grid, Rate.LATEST, "log-odds occupancy grid (foxglove.Grid), every 1.5 s"),
+    Topic("map/grid", Grid, Rate.LATEST, "log-odds occupancy grid (foxglove.Grid), every 1.5 s",
+          senders=("perception", "replay")),
     Topic("plan/path", m.PlannedPath, Rate.LATEST, "planned path in the map frame, on replan"),
     Topic("cmd/auto", m.VelocityCommand, Rate.STREAM, "autonomy's velocity + yaw-rate, 15 Hz"),
     Topic("cmd/manual", m.VelocityCommand, Rate.STREAM, "joystick references"),
-    Topic("cmd/estop", m.EStop, Rate.EVENT, "latched emergency stop"),
-    Topic("cmd/motors", m.MotorCommand, Rate.STREAM, "references sent to the motors + arbiter mode"),
+    Topic("cmd/estop", m.EStop, Rate.EVENT, "engage the latched emergency stop (anyone)"),
+    Topic("cmd/estop/clear", m.EStop, Rate.EVENT, "release the e-stop (authorised identities only)"),
+    Topic("cmd/motors", m.MotorCommand, Rate.STREAM, "references sent to the motors + arbiter mode",
+          senders=("arbiter",)),
     Topic("robot/state", m.RobotState, Rate.LATEST, "motor board state (battery, balancing, wheel odometry)"),
     Topic("executive/tree", m.TreeSnapshot, Rate.STREAM, "tree snapshot every tick"),
     Topic("executive/status", m.MissionStatus, Rate.LATEST, "mission state, on change + 1 Hz"),
@@ -60,6 +67,7 @@ _TOPICS = [
     Topic("sim/truth", m.SimTruth, Rate.STREAM, "simulator ground truth and contacts"),
     Topic("clock", m.ClockTick, Rate.LATEST, "simulated or replayed time"),
     Topic("log", Log, Rate.STREAM, "human-readable log lines (foxglove.Log)"),
+    Topic("diagnostics", m.NodeDiagnostics, Rate.STREAM, "each node's counters and clock skew, 1 Hz"),
 ]
 
 TOPICS: dict[str, Topic] = {t.name: t for t in _TOPICS}

@@ -351,14 +351,18 @@ class KeyValue(_message.Message):
     def __init__(self, key: _Optional[str] = ..., value: _Optional[str] = ...) -> None: ...
 
 class InputRef(_message.Message):
-    __slots__ = ("topic", "seq", "stamp_ns")
+    __slots__ = ("topic", "seq", "stamp_ns", "received_ns", "sender")
     TOPIC_FIELD_NUMBER: _ClassVar[int]
     SEQ_FIELD_NUMBER: _ClassVar[int]
     STAMP_NS_FIELD_NUMBER: _ClassVar[int]
+    RECEIVED_NS_FIELD_NUMBER: _ClassVar[int]
+    SENDER_FIELD_NUMBER: _ClassVar[int]
     topic: str
     seq: int
     stamp_ns: int
-    def __init__(self, topic: _Optional[str] = ..., seq: _Optional[int] = ..., stamp_ns: _Optional[int] = ...) -> None: ...
+    received_ns: int
+    sender: str
+    def __init__(self, topic: _Optional[str] = ..., seq: _Optional[int] = ..., stamp_ns: _Optional[int] = ..., received_ns: _Optional[int] = ..., sender: _Optional[str] = ...) -> None: ...
 
 class TreeSnapshot(_message.Message):
     __slots__ = ("timestamp", "tick", "mission", "nodes", "blackboard_changes", "inputs", "command", "root_status")
@@ -381,7 +385,7 @@ class TreeSnapshot(_message.Message):
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., tick: _Optional[int] = ..., mission: _Optional[str] = ..., nodes: _Optional[_Iterable[_Union[TreeNode, _Mapping]]] = ..., blackboard_changes: _Optional[_Iterable[_Union[KeyValue, _Mapping]]] = ..., inputs: _Optional[_Iterable[_Union[InputRef, _Mapping]]] = ..., command: _Optional[_Union[VelocityCommand, _Mapping]] = ..., root_status: _Optional[str] = ...) -> None: ...
 
 class MissionStatus(_message.Message):
-    __slots__ = ("timestamp", "mission", "state", "reason", "tick", "active_skill", "distance_to_goal_m", "replans", "tick_overruns", "goal")
+    __slots__ = ("timestamp", "mission", "state", "reason", "tick", "active_skill", "distance_to_goal_m", "replans", "tick_overruns", "goal", "command_id", "command_accepted", "command_reply")
     class State(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
         __slots__ = ()
         IDLE: _ClassVar[MissionStatus.State]
@@ -406,6 +410,9 @@ class MissionStatus(_message.Message):
     REPLANS_FIELD_NUMBER: _ClassVar[int]
     TICK_OVERRUNS_FIELD_NUMBER: _ClassVar[int]
     GOAL_FIELD_NUMBER: _ClassVar[int]
+    COMMAND_ID_FIELD_NUMBER: _ClassVar[int]
+    COMMAND_ACCEPTED_FIELD_NUMBER: _ClassVar[int]
+    COMMAND_REPLY_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     mission: str
     state: MissionStatus.State
@@ -416,10 +423,13 @@ class MissionStatus(_message.Message):
     replans: int
     tick_overruns: int
     goal: Point2
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., mission: _Optional[str] = ..., state: _Optional[_Union[MissionStatus.State, str]] = ..., reason: _Optional[str] = ..., tick: _Optional[int] = ..., active_skill: _Optional[str] = ..., distance_to_goal_m: _Optional[float] = ..., replans: _Optional[int] = ..., tick_overruns: _Optional[int] = ..., goal: _Optional[_Union[Point2, _Mapping]] = ...) -> None: ...
+    command_id: str
+    command_accepted: bool
+    command_reply: str
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., mission: _Optional[str] = ..., state: _Optional[_Union[MissionStatus.State, str]] = ..., reason: _Optional[str] = ..., tick: _Optional[int] = ..., active_skill: _Optional[str] = ..., distance_to_goal_m: _Optional[float] = ..., replans: _Optional[int] = ..., tick_overruns: _Optional[int] = ..., goal: _Optional[_Union[Point2, _Mapping]] = ..., command_id: _Optional[str] = ..., command_accepted: _Optional[bool] = ..., command_reply: _Optional[str] = ...) -> None: ...
 
 class OperatorCommand(_message.Message):
-    __slots__ = ("timestamp", "action", "goal", "reason", "sender")
+    __slots__ = ("timestamp", "action", "goal", "reason", "sender", "request_id")
     class Action(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
         __slots__ = ()
         NONE: _ClassVar[OperatorCommand.Action]
@@ -439,12 +449,14 @@ class OperatorCommand(_message.Message):
     GOAL_FIELD_NUMBER: _ClassVar[int]
     REASON_FIELD_NUMBER: _ClassVar[int]
     SENDER_FIELD_NUMBER: _ClassVar[int]
+    REQUEST_ID_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     action: OperatorCommand.Action
     goal: Point2
     reason: str
     sender: str
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., action: _Optional[_Union[OperatorCommand.Action, str]] = ..., goal: _Optional[_Union[Point2, _Mapping]] = ..., reason: _Optional[str] = ..., sender: _Optional[str] = ...) -> None: ...
+    request_id: str
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., action: _Optional[_Union[OperatorCommand.Action, str]] = ..., goal: _Optional[_Union[Point2, _Mapping]] = ..., reason: _Optional[str] = ..., sender: _Optional[str] = ..., request_id: _Optional[str] = ...) -> None: ...
 
 class SimTruth(_message.Message):
     __slots__ = ("timestamp", "world", "step", "robot_world", "t_world_camera", "robot_map", "t_map_camera", "speed_mps", "yaw_rate_rps", "pitch_rad", "pitch_rate_rps", "roll_rad", "in_collision", "collisions", "min_clearance_m", "contact_obstacle")
@@ -491,3 +503,55 @@ class ClockTick(_message.Message):
     rate: float
     paused: bool
     def __init__(self, now: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., rate: _Optional[float] = ..., paused: _Optional[bool] = ...) -> None: ...
+
+class TopicCounters(_message.Message):
+    __slots__ = ("topic", "published", "received", "malformed", "wrong_type", "future_stamp", "refused", "callback_errors", "last_error")
+    TOPIC_FIELD_NUMBER: _ClassVar[int]
+    PUBLISHED_FIELD_NUMBER: _ClassVar[int]
+    RECEIVED_FIELD_NUMBER: _ClassVar[int]
+    MALFORMED_FIELD_NUMBER: _ClassVar[int]
+    WRONG_TYPE_FIELD_NUMBER: _ClassVar[int]
+    FUTURE_STAMP_FIELD_NUMBER: _ClassVar[int]
+    REFUSED_FIELD_NUMBER: _ClassVar[int]
+    CALLBACK_ERRORS_FIELD_NUMBER: _ClassVar[int]
+    LAST_ERROR_FIELD_NUMBER: _ClassVar[int]
+    topic: str
+    published: int
+    received: int
+    malformed: int
+    wrong_type: int
+    future_stamp: int
+    refused: int
+    callback_errors: int
+    last_error: str
+    def __init__(self, topic: _Optional[str] = ..., published: _Optional[int] = ..., received: _Optional[int] = ..., malformed: _Optional[int] = ..., wrong_type: _Optional[int] = ..., future_stamp: _Optional[int] = ..., refused: _Optional[int] = ..., callback_errors: _Optional[int] = ..., last_error: _Optional[str] = ...) -> None: ...
+
+class SenderSkew(_message.Message):
+    __slots__ = ("sender", "skew_s", "samples")
+    SENDER_FIELD_NUMBER: _ClassVar[int]
+    SKEW_S_FIELD_NUMBER: _ClassVar[int]
+    SAMPLES_FIELD_NUMBER: _ClassVar[int]
+    sender: str
+    skew_s: float
+    samples: int
+    def __init__(self, sender: _Optional[str] = ..., skew_s: _Optional[float] = ..., samples: _Optional[int] = ...) -> None: ...
+
+class NodeDiagnostics(_message.Message):
+    __slots__ = ("timestamp", "node", "uptime_s", "topics", "tick_overruns", "skews", "max_abs_skew_s", "warnings")
+    TIMESTAMP_FIELD_NUMBER: _ClassVar[int]
+    NODE_FIELD_NUMBER: _ClassVar[int]
+    UPTIME_S_FIELD_NUMBER: _ClassVar[int]
+    TOPICS_FIELD_NUMBER: _ClassVar[int]
+    TICK_OVERRUNS_FIELD_NUMBER: _ClassVar[int]
+    SKEWS_FIELD_NUMBER: _ClassVar[int]
+    MAX_ABS_SKEW_S_FIELD_NUMBER: _ClassVar[int]
+    WARNINGS_FIELD_NUMBER: _ClassVar[int]
+    timestamp: _timestamp_pb2.Timestamp
+    node: str
+    uptime_s: float
+    topics: _containers.RepeatedCompositeFieldContainer[TopicCounters]
+    tick_overruns: int
+    skews: _containers.RepeatedCompositeFieldContainer[SenderSkew]
+    max_abs_skew_s: float
+    warnings: _containers.RepeatedScalarFieldContainer[str]
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., node: _Optional[str] = ..., uptime_s: _Optional[float] = ..., topics: _Optional[_Iterable[_Union[TopicCounters, _Mapping]]] = ..., tick_overruns: _Optional[int] = ..., skews: _Optional[_Iterable[_Union[SenderSkew, _Mapping]]] = ..., max_abs_skew_s: _Optional[float] = ..., warnings: _Optional[_Iterable[str]] = ...) -> None: ...

@@ -17,12 +17,14 @@ from pathlib import Path
 
 from bus.recording import RecordedMessage, RecordingError
 from bus_schemas import sk8o_msgs_pb2 as m
+from debug.diagnostics import summary as diagnostics_summary
+from debug.diagnostics import table as diagnostics_table
 from debug.scan import ScannedRecording, scan
 from debug.treewalk import walk_tree
 
 # Topics decoded for the timeline; everything else (camera frames, grids, poses) is only counted.
 TIMELINE_TOPICS = ("executive/tree", "executive/status", "slam/tracking", "plan/path", "perception/control",
-                   "cmd/motors", "cmd/estop", "sim/truth")
+                   "cmd/motors", "cmd/estop", "cmd/estop/clear", "sim/truth", "diagnostics", "executive/command")
 # Inputs a tick refers to, looked up when the tree at an instant is shown.
 INPUT_TOPICS = ("slam/pose", "slam/tracking", "map/grid", "perception/floor", "perception/status",
                 "robot/state", "executive/command")
@@ -35,7 +37,7 @@ class NoTreeError(RecordingError):
 @dataclass
 class Event:
     t_s: float
-    kind: str  # node, mission, tracking, replan, mapping, watchdog, estop, contact
+    kind: str  # node, mission, tracking, replan, mapping, watchdog, estop, contact, diagnostics, operator
     text: str
     tick: int = 0
 
@@ -54,6 +56,7 @@ class Inspection:
     simulated: bool = False  # the recording has sim/truth, so contacts are known
     contacts: int = 0  # contact onsets with obstacles
     first_contact: str = ""  # the first one, described
+    diagnostics: list[dict] = field(default_factory=list)  # each node's last report (debug.diagnostics)
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -80,6 +83,8 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
     first_contact = ""
     simulated = False
     ticks = 0
+    reports: dict[str, m.NodeDiagnostics] = {}
+    last_verdict = ""
     for r in rec.messages:
         t_s = rec.rel_s(r.log_time_ns)
         if r.topic == "executive/tree":
@@ -102,6 +107,10 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
             if st.state != last_state:
                 events.append(Event(t_s, "mission", f"mission {result.lower()}: {st.reason}", st.tick))
                 last_state = st.state
+            if st.command_id and st.command_id != last_verdict:
+                last_verdict = st.command_id
+                verdict = "applied" if st.command_accepted else "not applied"
+                events.append(Event(t_s, "operator", f"command {verdict}: {st.command_reply}", st.tick))
         elif r.topic == "slam/tracking":
             tr = r.decode()
             if tr.state != last_tracking:
@@ -128,10 +137,23 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
                     kind = "estop" if m.MotorCommand.ESTOP in (mc.mode, last_mode) else "watchdog"
                     events.append(Event(t_s, kind, f"motors {mode.lower()}" + (f": {mc.reason}" if mc.reason else "")))
                 last_mode = mc.mode
-        elif r.topic == "cmd/estop":
+        elif r.topic in ("cmd/estop", "cmd/estop/clear"):
             e = r.decode()
-            events.append(Event(t_s, "estop", ("e-stop engaged" if e.engaged else "e-stop cleared")
-                                + (f" by {e.source}" if e.source else "") + (f": {e.reason}" if e.reason else "")))
+            what = "e-stop engaged" if e.engaged else (
+                "e-stop cleared" if r.topic == "cmd/estop/clear" else "e-stop release on cmd/estop (ignored)")
+            events.append(Event(t_s, "estop", what + (f" by {e.source}" if e.source else "")
+                                + (f": {e.reason}" if e.reason else "")))
+        elif r.topic == "executive/command":
+            c = r.decode()
+            action = _state_name(m.OperatorCommand.Action, c.action).lower()
+            goal = f" ({c.goal.x:g}, {c.goal.y:g})" if c.action == m.OperatorCommand.SET_GOAL else ""
+            events.append(Event(t_s, "operator", f"{action}{goal} from {c.sender or 'operator'}"
+                                + (f": {c.reason}" if c.reason else "")))
+        elif r.topic == "diagnostics":
+            d = r.decode()
+            reports[d.node] = d
+            for w in d.warnings:
+                events.append(Event(t_s, "diagnostics", f"{d.node}: {w}"))
         elif r.topic == "sim/truth":
             truth = r.decode()
             simulated = True
@@ -147,7 +169,8 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
                "megabytes": round(c.bytes / 1e6, 3)} for c in sorted(rec.topics.values(), key=lambda c: c.topic)]
     meta = rec.sk8o_metadata
     return Inspection(str(rec.path), rec.duration_s, topics, mission, meta.get("mission", ""),
-                      result or "UNKNOWN", reason, ticks, events, simulated, contacts, first_contact)
+                      result or "UNKNOWN", reason, ticks, events, simulated, contacts, first_contact,
+                      [diagnostics_summary(d) for _, d in sorted(reports.items())])
 
 
 def _contact_text(truth: m.SimTruth) -> str:
@@ -261,6 +284,8 @@ def format_inspection(ins: Inspection) -> str:
     lines += ["", f"{'topic':<22} {'type':<26} {'count':>7} {'rate Hz':>8} {'MB':>8}"]
     for t in ins.topics:
         lines.append(f"{t['topic']:<22} {t['type']:<26} {t['count']:>7} {t['rate_hz']:>8.2f} {t['megabytes']:>8.2f}")
+    if ins.diagnostics:
+        lines += ["", *diagnostics_table(ins.diagnostics, "node (last report)")]
     lines += ["", f"decision timeline ({len(ins.events)} events)"]
     for e in ins.events:
         tick = f"#{e.tick}" if e.tick else ""

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import threading
-from typing import Iterable
+from typing import Callable, Iterable
 
 from bus.gridmap import BadGridError, msg_to_grid
 from bus.node import Node, Received
@@ -29,6 +29,8 @@ class InputCollector:
         self._grid: GridView | None = None
         self._seen: dict[str, int] = {}
         self.bad_grids = 0
+        self.last_bad_grid = ""
+        self.on_refused: Callable[[str, str], None] | None = None  # (topic, why): the node's counters
 
     def offer(self, received: Received) -> None:
         with self._lock:
@@ -54,9 +56,12 @@ class InputCollector:
             try:
                 log_odds, geometry = msg_to_grid(grid_msg.msg)
                 self._grid = GridView(log_odds, geometry, grid_msg.seq, grid_msg.stamp_ns)
-            except BadGridError:
+            except BadGridError as exc:
                 self.bad_grids += 1
+                self.last_bad_grid = str(exc)
                 latest.pop("map/grid")
+                if self.on_refused is not None:
+                    self.on_refused("map/grid", str(exc))
         return InputSnapshot(now_ns=now_ns, latest=latest, commands=commands, grid=self._grid)
 
 
@@ -65,5 +70,6 @@ class BusInputs(InputCollector):
 
     def __init__(self, node: Node, topics: Iterable[str] = INPUT_TOPICS) -> None:
         super().__init__()
-        for t in topics:
-            node.subscribe(t, self.offer)
+        self.on_refused = node.refuse
+        for t in topics:  # a grid from a sender that may not publish one is refused and counted
+            node.subscribe(t, self.offer, only_senders=True)

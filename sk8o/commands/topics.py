@@ -13,9 +13,11 @@ from sk8o.busargs import add_bus_arguments, bus_config_from_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("topics", help="list topics on the bus now, with rates and live nodes",
+    p = sub.add_parser("topics", help="list topics on the bus now, with rates, live nodes and their counters",
                        description="Listen for a while and list every sk8o topic seen, its type, count "
-                       "and rate, plus the nodes that are alive (liveliness tokens).")
+                       "and rate (and messages whose declared type is not the topic's), the nodes that "
+                       "are alive (liveliness tokens), and each node's diagnostics: messages received "
+                       "and dropped by reason, callback errors, overruns, clock skew and warnings.")
     p.add_argument("--duration", type=float, default=2.0, metavar="S", help="listen for S seconds (default 2)")
     p.add_argument("--all", action="store_true", help="also list registry topics not seen")
     add_bus_arguments(p)
@@ -38,10 +40,15 @@ def run_topics(args: argparse.Namespace) -> int:
     from bus import Bus
     from bus_schemas.registry import TOPICS, split_key
 
+    from bus.node import expected_encoding
+    from bus_schemas import sk8o_msgs_pb2 as m
+
     bus = Bus(bus_config_from_args(args))
     counts: dict[str, int] = defaultdict(int)
+    wrong: dict[str, int] = defaultdict(int)
     first: dict[str, float] = {}
     last: dict[str, float] = {}
+    diagnostics: dict[str, m.NodeDiagnostics] = {}
     lock = threading.Lock()
 
     def on_sample(sample: zenoh.Sample) -> None:
@@ -51,10 +58,21 @@ def run_topics(args: argparse.Namespace) -> int:
             return
         key = f"{robot}:{name}"
         now = time.monotonic()
+        t = TOPICS.get(name)
+        typed = t is not None and str(sample.encoding) == expected_encoding(t)
         with lock:
             counts[key] += 1
+            wrong[key] += not typed
             first.setdefault(key, now)
             last[key] = now
+        if name == "diagnostics" and typed:
+            d = m.NodeDiagnostics()
+            try:
+                d.ParseFromString(sample.payload.to_bytes())
+            except Exception:  # noqa: BLE001 - a bad report is just not shown
+                return
+            with lock:
+                diagnostics[f"{robot}:{d.node}"] = d
 
     sub = bus.session.declare_subscriber("sk8o/**", on_sample)
     alive = [str(r.ok.key_expr) for r in bus.session.liveliness().get("sk8o/*/@alive/*", timeout=1.0) if r.ok]
@@ -69,7 +87,10 @@ def run_topics(args: argparse.Namespace) -> int:
         t = TOPICS.get(name)
         span = last[key] - first[key]
         rate = (counts[key] - 1) / span if span > 0 and counts[key] > 1 else 0.0
-        rows.append((f"sk8o/{robot}/{name}", t.type_name if t else "(not in registry)", counts[key], rate))
+        type_name = t.type_name if t else "(not in registry)"
+        if wrong[key]:
+            type_name += f" ({wrong[key]} of another type)"
+        rows.append((f"sk8o/{robot}/{name}", type_name, counts[key], rate))
     if args.all:
         for name, t in TOPICS.items():
             if name not in seen_names:
@@ -82,7 +103,14 @@ def run_topics(args: argparse.Namespace) -> int:
         for key, type_name, count, rate in rows:
             print(f"{key:<{width}}  {type_name:<26} {count:>6} {rate:>8.1f}")
     print("nodes alive: " + (", ".join(a.rsplit("/", 1)[-1] for a in alive) if alive else "none"))
+    if diagnostics:
+        print()
+        from debug.diagnostics import format_diagnostics
+
+        print(format_diagnostics(list(diagnostics.values())))
     return 0
+
+
 
 
 def message_to_dict(msg) -> dict:

@@ -7,6 +7,8 @@ import threading
 
 from bus import Bus, BusConfig, Node, free_tcp_endpoint
 from bus.wait import wait_for_match
+from bus.node import encoding_for
+from bus_schemas.registry import topic
 from bus_schemas import sk8o_msgs_pb2 as m
 from tests.conftest import helper_cmd, python_env
 
@@ -46,7 +48,8 @@ def test_malformed_payload_is_counted_and_dropped_while_good_messages_flow(bus_p
     pub = sender.publisher("cmd/auto")
     assert wait_for_match(pub)
     pub.publish(m.VelocityCommand(speed_mps=0.1))
-    a.session.put(a.key("cmd/auto"), b"\xff\xff\xff not protobuf")
+    # Declared as the topic's type, so it reaches the decoder (an undeclared type is dropped earlier).
+    a.session.put(a.key("cmd/auto"), b"\xff\xff\xff not protobuf", encoding=encoding_for(topic("cmd/auto")))
     pub.publish(m.VelocityCommand(speed_mps=0.2))
     assert done.wait(10)
     assert [r.msg.speed_mps for r in got] == [0.1, 0.2]
@@ -91,7 +94,7 @@ def test_latest_reader_returns_newest_and_keeps_last_good_value(bus_pair):
         pub.publish(m.SlamPose(yaw_rad=yaw))
     assert done.wait(10)
     assert reader.get().msg.yaw_rad == 0.3
-    a.session.put(a.key("slam/pose"), b"\x08\x96")  # truncated varint: malformed
+    a.session.put(a.key("slam/pose"), b"\x08\x96", encoding=encoding_for(topic("slam/pose")))  # truncated varint
     got2, done2 = _collector(receiver, "slam/tracking", 1)
     tracking = sender.publisher("slam/tracking")
     assert wait_for_match(tracking)

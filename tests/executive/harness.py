@@ -75,13 +75,14 @@ class ExecutiveHarness:
         self.exe = ExecutiveNode(load_mission_text(mission_text, "harness.yaml", overrides), bus=a,
                                  clock=self.clock)
         self.world = Node("world", b, clock=self.clock)
+        self.perception = Node("perception", b, clock=self.clock)  # the one sender grids are taken from
         self.watch = Node("observer", b, clock=self.clock)
         self.seen = {t: Collected() for t in ("cmd/auto", "executive/tree", "perception/control",
                                                "plan/path", "executive/status")}
         for t, c in self.seen.items():
             self.watch.subscribe(t, c.add)
-        self.pubs = {t: self.world.publisher(t) for t in ("slam/pose", "slam/tracking", "map/grid",
-                                                          "executive/command")}
+        self.pubs = {t: self.world.publisher(t) for t in ("slam/pose", "slam/tracking", "executive/command")}
+        self.pubs["map/grid"] = self.perception.publisher("map/grid")
         for p in self.pubs.values():
             assert wait_for_match(p), f"executive never subscribed to {p.topic.name}"
         for t in self.seen:
@@ -142,6 +143,7 @@ class ExecutiveHarness:
     def close(self) -> None:
         self.exe.close()
         self.world.close()
+        self.perception.close()
         self.watch.close()
 
 
