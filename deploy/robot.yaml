@@ -6,7 +6,7 @@ robot: sk8o                     # keys are sk8o/<robot>/...
 
 bus:                            # Zenoh: the robot is a client of the router it runs itself
   mode: client
-  connect: [tcp/127.0.0.1:7447] # the router (sk8o router --listen tcp/0.0.0.0:7447)
+  connect: [tcp/127.0.0.1:7447] # the router on this machine (sk8o router: loopback by default)
   multicast_scouting: false
   gossip_scouting: false
 
@@ -31,7 +31,8 @@ lcm:                            # the motor controller and the joystick
 bridge:
   rate_hz: 15                   # motion references per second
   silence_s: 0.3                # no cmd/motors for this long: the bridge sends zero itself
-  watch: [arbiter, executive]   # a node whose liveliness token goes away: zero at once
+  watch: [arbiter, executive, slam]  # a node whose liveliness token goes away: zero at once
+  pose_timeout_s: 0.3           # no slam/pose or slam/tracking for this long while not in MANUAL: zero
 
 scale:                          # robot reference units: velocity_ref at velocity_mps, yaw_rate_ref at yaw_rate_dps
   velocity_ref: 8.0
@@ -45,6 +46,8 @@ joystick:                       # full stick deflection
   max_speed_mps: 0.25
   max_yaw_rate_dps: 30.0
   deadzone: 0.05
+  estop_button: 1               # B: engage the e-stop
+  clear_button: 7               # START with the dead-man held: release it (the local release)
 
 limits:                         # enforced by the arbiter on every command
   max_speed_mps: 0.25
@@ -54,3 +57,4 @@ arbiter:
   watchdog_s: 0.3
   manual_hold_s: 0.5
   rate_hz: 15
+  pose_timeout_s: 0.3           # autonomy needs SLAM alive (a pose or a tracking status this often)

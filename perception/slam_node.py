@@ -74,10 +74,14 @@ class SlamNode(Node):
         out = self.core.process(frame)
         stamp = frame.stamp_ns
         state = _STATE[out.state]
-        if out.state.has_pose and self.aligned:
+        published_pose = out.state.has_pose and self.aligned
+        if published_pose:
             T = self.anchor.correct(frame, out.T_map_camera)
             self.publish("slam/pose", pose_message(T, stamp, out.rates, "slam"), stamp)
-        if state != self._last_state or stamp - self._last_tracking_ns >= TRACKING_PERIOD_NS:
+        # Every frame yields a pose or a tracking status, so the arbiter and the bridge can tell a
+        # SLAM that lost track (it keeps talking) from one that died (silence).
+        if (not published_pose or state != self._last_state
+                or stamp - self._last_tracking_ns >= TRACKING_PERIOD_NS):
             t = m.TrackingStatus(state=state, inliers=int(out.quality.inliers),
                                  matches=int(out.quality.matches), reason=out.reason, backend=self.core.backend)
             t.timestamp.FromNanoseconds(stamp)
@@ -85,8 +89,8 @@ class SlamNode(Node):
             self._last_state, self._last_tracking_ns = state, stamp
 
 
-def run_slam_node(bus_config=None, backend: str = "orb") -> int:
-    node = SlamNode(Bus(bus_config), backend=backend)
+def run_slam_node(bus_config=None, backend: str = "orb", clock: Clock | None = None) -> int:
+    node = SlamNode(Bus(bus_config), clock, backend=backend)
     node._owns_bus = True
     node.spin()
     return 0

@@ -1,15 +1,20 @@
 """The arbiter: the last word between any command and the motors.
 
 Order of precedence, highest first:
-1. a latched e-stop: zero until a clearing message arrives;
+1. a latched e-stop: zero until a release arrives on `cmd/estop/clear` (a topic only authorised
+   identities may publish, docs/security.md; a release sent on `cmd/estop` is refused and counted);
 2. the joystick, while it is active and for ``manual_hold_s`` after its last active message;
-3. the latest autonomy command, if it is younger than ``watchdog_s``;
-4. otherwise zero (WATCHDOG once an auto command has been seen and gone stale).
-Every output is clipped to the limits; a NaN or infinite input becomes zero.
+3. the latest autonomy command, if it is younger than ``watchdog_s`` and the pose source (SLAM) is
+   alive: a `slam/pose` or `slam/tracking` message within ``pose_timeout_s``. While SLAM reports
+   tracking lost, autonomy is held to the blind-retrace limits of the safety rules;
+4. otherwise zero (WATCHDOG once an auto command has been seen and gone stale, or SLAM went silent).
+Every output is clipped to the limits; a NaN or infinite input becomes zero. The pose gate makes the
+arbiter stop a robot whose SLAM died independently of the executive (which might be fooled, or hung).
 
 ``Arbiter`` is the pure decision (times passed in, no bus); ``ArbiterNode`` subscribes to
-`cmd/auto`, `cmd/manual` and `cmd/estop` and publishes `cmd/motors` at 15 Hz on the node clock,
-and at once when the mode changes, so a watchdog or e-stop zero is never a whole period late.
+`cmd/auto`, `cmd/manual`, `cmd/estop`, `cmd/estop/clear`, `slam/pose` and `slam/tracking` and
+publishes `cmd/motors` at 15 Hz on the node clock, and at once when the mode changes, so a watchdog
+or e-stop zero is never a whole period late.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ from typing import NamedTuple, Protocol
 from bus.clock import Clock, SimClock, nanoseconds
 from bus.node import Bus, Node, Received
 from bus_schemas import sk8o_msgs_pb2 as m
+from skills.safety_rules import GOOD_TRACKING, RETRACE_MAX_SPEED_MPS, RETRACE_MAX_YAW_RATE_RPS, STALE_POSE_S
 
 
 class ArbiterError(ValueError):
@@ -83,13 +89,20 @@ class Arbiter:
     """Pure arbitration state; callers pass the time of each event on their clock."""
 
     def __init__(self, limits: ArbiterLimits | None = None, watchdog_s: float = 0.3,
-                 manual_hold_s: float = 0.5) -> None:
+                 manual_hold_s: float = 0.5, pose_timeout_s: float | None = STALE_POSE_S) -> None:
+        """``pose_timeout_s``: autonomy needs a SLAM message at least this often (None: no pose gate,
+        for a robot driven by something other than SLAM)."""
         if not (watchdog_s > 0 and manual_hold_s >= 0):
             raise ArbiterError(f"watchdog_s must be > 0 and manual_hold_s >= 0, got "
                                f"{watchdog_s}, {manual_hold_s}")
+        if pose_timeout_s is not None and not (math.isfinite(pose_timeout_s) and 0 < pose_timeout_s <= 5.0):
+            raise ArbiterError(f"pose_timeout_s must be in (0, 5] s, got {pose_timeout_s}")
         self.limits = limits or ArbiterLimits()
         self.watchdog_ns = nanoseconds(watchdog_s)
         self.manual_hold_ns = nanoseconds(manual_hold_s)
+        self.pose_timeout_ns = None if pose_timeout_s is None else nanoseconds(pose_timeout_s)
+        self._pose_ns: int | None = None
+        self._tracked = False
         self._auto: tuple[float, float] | None = None
         self._auto_ns: int | None = None
         self._auto_bad = False
@@ -119,6 +132,11 @@ class Arbiter:
         if active:
             self._manual_ns = int(now_ns)
 
+    def on_pose_source(self, now_ns: int, tracked: bool) -> None:
+        """A `slam/pose` (tracked) or `slam/tracking` message received at ``now_ns``: SLAM is alive."""
+        self._pose_ns = int(now_ns)
+        self._tracked = bool(tracked)
+
     def on_estop(self, latched: bool, reason: str = "") -> None:
         """Engage (latch) or clear the e-stop. Only an explicit clear releases it."""
         self._estop = bool(latched)
@@ -145,7 +163,24 @@ class Arbiter:
         if self._auto_bad:
             return MotorOutput(0.0, 0.0, Mode.ZERO, "non-finite auto command replaced by zero")
         assert self._auto is not None
+        if self.pose_timeout_ns is not None:
+            if self._pose_ns is None:
+                return MotorOutput(0.0, 0.0, Mode.ZERO, "no pose from SLAM yet")
+            silent_ns = now_ns - self._pose_ns
+            if silent_ns > self.pose_timeout_ns:
+                return MotorOutput(0.0, 0.0, Mode.WATCHDOG,
+                                   f"no pose from SLAM for {silent_ns / 1e9:.2f} s "
+                                   f"(limit {self.pose_timeout_ns / 1e9:.2f} s)")
+            if not self._tracked:
+                return self._blind(*self._auto)
         return self._clipped(*self._auto, Mode.AUTO, "")
+
+    def _blind(self, speed: float, yaw_rate: float) -> MotorOutput:
+        """Tracking lost: at most the blind-retrace limits (skills.safety_rules), whatever autonomy asks."""
+        s = min(max(speed, -RETRACE_MAX_SPEED_MPS), RETRACE_MAX_SPEED_MPS)
+        w = min(max(yaw_rate, -RETRACE_MAX_YAW_RATE_RPS), RETRACE_MAX_YAW_RATE_RPS)
+        out = self._clipped(s, w, Mode.AUTO, "tracking lost: blind-retrace limits")
+        return out._replace(limited=out.limited or (s, w) != (speed, yaw_rate))
 
     def _clipped(self, speed: float, yaw_rate: float, mode: Mode, reason: str) -> MotorOutput:
         lim = self.limits
@@ -155,6 +190,9 @@ class Arbiter:
         if limited:
             reason = (reason + "; " if reason else "") + "clipped to limits"
         return MotorOutput(s, w, mode, reason, limited)
+
+
+INPUTS = ("cmd/auto", "cmd/manual", "cmd/estop", "cmd/estop/clear", "slam/pose", "slam/tracking")
 
 
 class ArbiterNode(Node):
@@ -167,12 +205,13 @@ class ArbiterNode(Node):
 
     def __init__(self, bus: Bus | None = None, clock: Clock | None = None, *,
                  limits: ArbiterLimits | None = None, watchdog_s: float = 0.3,
-                 manual_hold_s: float = 0.5, rate_hz: float = 15.0, check_hz: float = 60.0,
+                 manual_hold_s: float = 0.5, pose_timeout_s: float | None = STALE_POSE_S,
+                 rate_hz: float = 15.0, check_hz: float = 60.0,
                  run_timer: bool = True, name: str = "arbiter") -> None:
         if not (rate_hz > 0 and check_hz >= rate_hz):
             raise ArbiterError(f"need rate_hz > 0 and check_hz >= rate_hz, got {rate_hz}, {check_hz}")
         super().__init__(name, bus, clock)
-        self.core = Arbiter(limits, watchdog_s, manual_hold_s)
+        self.core = Arbiter(limits, watchdog_s, manual_hold_s, pose_timeout_s)
         self.period_ns = nanoseconds(1.0 / rate_hz)
         # A check within half a check period of the publish time counts as on time, so timer
         # jitter does not stretch a 66.7 ms period to the next check (83.3 ms).
@@ -180,12 +219,15 @@ class ArbiterNode(Node):
         self._next_pub_ns: int | None = None
         self._lock = threading.Condition()
         self._last_mode: Mode | None = None
-        self._received: dict[str, int] = {"cmd/auto": 0, "cmd/manual": 0, "cmd/estop": 0}
+        self._received: dict[str, int] = {name: 0 for name in INPUTS}
         self.steps = 0
         self.publisher("cmd/motors")
         self.subscribe("cmd/auto", self._on_auto)
         self.subscribe("cmd/manual", self._on_manual)
         self.subscribe("cmd/estop", self._on_estop)
+        self.subscribe("cmd/estop/clear", self._on_estop_clear)
+        self.subscribe("slam/pose", self._on_pose)
+        self.subscribe("slam/tracking", self._on_tracking)
         if run_timer:
             self.every(1.0 / check_hz, self.step, name="arbiter")
 
@@ -201,10 +243,34 @@ class ArbiterNode(Node):
             self._count("cmd/manual")
 
     def _on_estop(self, r: Received) -> None:
+        """Anyone may stop the robot; a release here is refused (it must come on cmd/estop/clear)."""
         with self._lock:
-            self.core.on_estop(r.msg.engaged, r.msg.reason)
+            if r.msg.engaged:
+                self.core.on_estop(True, r.msg.reason)
+            else:
+                self.refuse("cmd/estop", f"release from '{r.sender}' ignored: releases come on cmd/estop/clear")
             self._count("cmd/estop")
         self.step()  # an e-stop goes out now, not at the next period
+
+    def _on_estop_clear(self, r: Received) -> None:
+        """The authorised release (access control decides who may publish here)."""
+        with self._lock:
+            if not r.msg.engaged:
+                self.core.on_estop(False, "")
+            else:  # an engage sent to the release topic still stops: stopping is never refused
+                self.core.on_estop(True, r.msg.reason)
+            self._count("cmd/estop/clear")
+        self.step()
+
+    def _on_pose(self, r: Received) -> None:
+        with self._lock:
+            self.core.on_pose_source(self.clock.now_ns(), True)
+            self._count("slam/pose")
+
+    def _on_tracking(self, r: Received) -> None:
+        with self._lock:
+            self.core.on_pose_source(self.clock.now_ns(), r.msg.state in GOOD_TRACKING)
+            self._count("slam/tracking")
 
     def _count(self, name: str) -> None:
         self._received[name] += 1

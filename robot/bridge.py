@@ -1,10 +1,12 @@
 """The LCM bridge: bus `cmd/motors` (SI) -> the motor controller's motion reference (robot units).
 
 The bridge is the last line of defence before the wheels. It sends zero references on its own when
-the bus goes silent (no `cmd/motors` for ``silence_s``) or when a watched node (the arbiter, the
-executive) loses its liveliness token, and only resumes once both are healthy again. It also
+the bus goes silent (no `cmd/motors` for ``silence_s``), when a watched node (the arbiter, the
+executive, SLAM) loses its liveliness token, or when the pose source goes silent (no `slam/pose` or
+`slam/tracking` for ``pose_timeout_s``) in any mode but MANUAL, and only resumes once all are healthy
+again. It needs no executive and no arbiter to decide that. It also
 carries the robot's other LCM traffic onto the bus: joystick -> `cmd/manual` (the arbiter lets it
-override autonomy) and controller state -> `robot/state` (with the wheels' measured speed and yaw
+override autonomy), the pad's e-stop and release buttons -> `cmd/estop` / `cmd/estop/clear`, and controller state -> `robot/state` (with the wheels' measured speed and yaw
 rate converted to SI by the same factors as the motion reference).
 
 ``BridgeCore`` is the pure decision (times passed in, no bus, no LCM); ``LcmBridge`` is the adapter.
@@ -117,11 +119,17 @@ class BridgeCore:
 
     scale: ReferenceScale = field(default_factory=ReferenceScale)
     silence_s: float = 0.3
+    pose_timeout_s: float | None = 0.3  # None: no pose gate (a robot without SLAM)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.silence_s) and 0 < self.silence_s <= 5.0):
             raise ScaleConfigError(f"silence_s must be in (0, 5] s, got {self.silence_s}")
+        if self.pose_timeout_s is not None and not (
+                math.isfinite(self.pose_timeout_s) and 0 < self.pose_timeout_s <= 5.0):
+            raise ScaleConfigError(f"pose_timeout_s must be in (0, 5] s, got {self.pose_timeout_s}")
         self._silence_ns = nanoseconds(self.silence_s)
+        self._pose_timeout_ns = None if self.pose_timeout_s is None else nanoseconds(self.pose_timeout_s)
+        self._pose_ns: int | None = None
         self._cmd: tuple[float, float, int] | None = None
         self._cmd_ns: int | None = None
         self._gone: set[str] = set()
@@ -129,6 +137,10 @@ class BridgeCore:
     def on_motors(self, speed_mps: float, yaw_rate_rps: float, mode: int, now_ns: int) -> None:
         self._cmd = (float(speed_mps), float(yaw_rate_rps), int(mode))
         self._cmd_ns = int(now_ns)
+
+    def on_pose_source(self, now_ns: int) -> None:
+        """A `slam/pose` or `slam/tracking` message received at ``now_ns``."""
+        self._pose_ns = int(now_ns)
 
     def on_node_gone(self, name: str) -> None:
         self._gone.add(name)
@@ -150,22 +162,42 @@ class BridgeCore:
             return Reference(0.0, 0.0, m.MotorCommand.ZERO, True,
                              f"no cmd/motors for {age_ns / 1e9:.2f} s (limit {self.silence_s:.2f} s)")
         speed, yaw_rate, mode = self._cmd
+        moving = speed != 0.0 or yaw_rate != 0.0
+        if moving and mode != m.MotorCommand.MANUAL and self._pose_timeout_ns is not None:
+            if self._pose_ns is None:
+                return Reference(0.0, 0.0, mode, True, "no pose from SLAM yet")
+            silent_ns = now_ns - self._pose_ns
+            if silent_ns > self._pose_timeout_ns:
+                return Reference(0.0, 0.0, mode, True, f"no pose from SLAM for {silent_ns / 1e9:.2f} s "
+                                                       f"(limit {self.pose_timeout_s:.2f} s)")
         v, w, clipped = self.scale.to_robot(speed, yaw_rate)
         return Reference(v, w, mode, False, "clipped to the robot's reference limits" if clipped else "")
 
 
 @dataclass(frozen=True)
 class JoystickScale:
-    """Full stick deflection in SI; inside ``deadzone`` the stick reads zero."""
+    """Full stick deflection in SI; inside ``deadzone`` the stick reads zero.
+
+    ``estop_button`` engages the e-stop when pressed; pressing ``clear_button`` while the dead-man is
+    held releases it. The pad is local to the robot and the bridge carries the robot's identity, so
+    this is the one release that needs no operator credentials (docs/security.md).
+    """
 
     max_speed_mps: float = 0.25
     max_yaw_rate_rps: float = math.radians(30.0)
     deadzone: float = 0.05
+    estop_button: int = 1  # B on an Xbox pad
+    clear_button: int = 7  # START
 
     def __post_init__(self) -> None:
         if not (0 <= self.max_speed_mps <= 3.0 and 0 <= self.max_yaw_rate_rps <= 2 * math.pi
-                and 0 <= self.deadzone < 1):
+                and 0 <= self.deadzone < 1 and 0 <= self.estop_button < 128 and 0 <= self.clear_button < 128
+                and self.estop_button != self.clear_button):
             raise ScaleConfigError(f"joystick scale out of range: {self}")
+
+
+def pressed(js: joystick_t, button: int) -> bool:
+    return 0 <= button < min(int(js.num_buttons), len(js.buttons)) and bool(js.buttons[button])
 
 
 def joystick_to_manual(js: joystick_t, scale: JoystickScale) -> m.VelocityCommand:
@@ -231,12 +263,13 @@ class LcmBridge(Node):
     def __init__(self, bus: Bus | None = None, clock: Clock | None = None, *,
                  lcm_url: str = DEFAULT_LCM_URL, scale: ReferenceScale | None = None,
                  joystick: JoystickScale | None = None, channels: LcmChannels | None = None,
-                 silence_s: float = 0.3, rate_hz: float = 15.0, check_hz: float = 60.0,
-                 watch: tuple[str, ...] = ("arbiter", "executive"),
+                 silence_s: float = 0.3, pose_timeout_s: float | None = 0.3,
+                 rate_hz: float = 15.0, check_hz: float = 60.0,
+                 watch: tuple[str, ...] = ("arbiter", "executive", "slam"),
                  record: McapRecordingWriter | None = None, name: str = "bridge") -> None:
         if not (0 < rate_hz <= check_hz):
             raise ScaleConfigError(f"need 0 < rate_hz <= check_hz, got {rate_hz}, {check_hz}")
-        self.core = BridgeCore(scale or ReferenceScale(), silence_s)
+        self.core = BridgeCore(scale or ReferenceScale(), silence_s, pose_timeout_s)
         self.joystick_scale = joystick or JoystickScale()
         self.channels = channels or LcmChannels()
         self.lc = open_lcm(lcm_url)
@@ -253,7 +286,12 @@ class LcmBridge(Node):
         self.last_sent: Reference | None = None
         self.publisher("cmd/manual")
         self.publisher("robot/state")
-        self.subscribe("cmd/motors", self._on_motors)
+        self.publisher("cmd/estop")
+        self.publisher("cmd/estop/clear")
+        self._stop_held = self._clear_held = False
+        self.subscribe("cmd/motors", self._on_motors, only_senders=True)  # the arbiter's, never a replay's
+        self.subscribe("slam/pose", self._on_pose_source)
+        self.subscribe("slam/tracking", self._on_pose_source)
         for node_name in watch:
             self._closables.append(self._watch(node_name))
         self.lc.subscribe(self.channels.joystick, self._on_joystick)
@@ -268,6 +306,10 @@ class LcmBridge(Node):
     def _on_motors(self, r: Received) -> None:
         with self._lock:
             self.core.on_motors(r.msg.speed_mps, r.msg.yaw_rate_rps, r.msg.mode, self.clock.now_ns())
+
+    def _on_pose_source(self, r: Received) -> None:
+        with self._lock:
+            self.core.on_pose_source(self.clock.now_ns())
 
     def _watch(self, node_name: str):
         """Liveliness of one node: gone -> zero now; back -> allowed again."""
@@ -311,6 +353,21 @@ class LcmBridge(Node):
         msg = joystick_to_manual(js, self.joystick_scale)
         msg.timestamp.FromNanoseconds(self.clock.now_ns())
         self.publish("cmd/manual", msg)
+        self._joystick_estop(js)
+
+    def _joystick_estop(self, js: joystick_t) -> None:
+        """E-stop buttons, on the press (not while held): engage, or release with the dead-man held."""
+        sc = self.joystick_scale
+        stop, clear = pressed(js, sc.estop_button), pressed(js, sc.clear_button) and bool(js.deadman)
+        if stop and not self._stop_held:
+            e = m.EStop(engaged=True, reason="joystick e-stop button", source="joystick")
+            e.timestamp.FromNanoseconds(self.clock.now_ns())
+            self.publish("cmd/estop", e)
+        elif clear and not self._clear_held and not stop:
+            e = m.EStop(engaged=False, reason="released at the joystick", source="joystick")
+            e.timestamp.FromNanoseconds(self.clock.now_ns())
+            self.publish("cmd/estop/clear", e)
+        self._stop_held, self._clear_held = stop, clear
 
     def _on_state(self, channel: str, data: bytes) -> None:
         self._record(channel, data, "robot_state_t")

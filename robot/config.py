@@ -64,7 +64,8 @@ SPEC: dict[str, dict[str, F]] = {
     "bridge": {
         "rate_hz": F("number", 15.0, 1.0, 200.0),
         "silence_s": F("number", 0.3, 0.05, 5.0),
-        "watch": F("texts", ("arbiter", "executive")),
+        "watch": F("texts", ("arbiter", "executive", "slam")),
+        "pose_timeout_s": F("number", 0.3, 0.05, 5.0),
     },
     "scale": {name: F("number", getattr(ReferenceScale, name), *ReferenceScale.RANGES[name])
               for name in ReferenceScale.RANGES},
@@ -72,6 +73,8 @@ SPEC: dict[str, dict[str, F]] = {
         "max_speed_mps": F("number", 0.25, 0.0, 3.0),
         "max_yaw_rate_dps": F("number", 30.0, 0.0, 360.0),
         "deadzone": F("number", 0.05, 0.0, 0.9),
+        "estop_button": F("int", 1, 0, 127),
+        "clear_button": F("int", 7, 0, 127),
     },
     "limits": {
         "max_speed_mps": F("number", 0.25, 0.0, 3.0),
@@ -81,10 +84,11 @@ SPEC: dict[str, dict[str, F]] = {
         "watchdog_s": F("number", 0.3, 0.05, 5.0),
         "manual_hold_s": F("number", 0.5, 0.0, 10.0),
         "rate_hz": F("number", 15.0, 1.0, 200.0),
+        "pose_timeout_s": F("number", 0.3, 0.05, 5.0),
     },
 }
 TOP_LEVEL = ("robot", "bus", *SPEC)
-BUS_KEYS = ("mode", "listen", "connect", "multicast_scouting", "gossip_scouting", "lease_ms", "shared_memory")
+BUS_KEYS = tuple(k for k in BusConfig.known_keys() if k != "robot")  # incl. tls, access_control
 
 
 @dataclass(frozen=True)
@@ -102,8 +106,10 @@ class RobotConfig:
     limits: ArbiterLimits = field(default_factory=ArbiterLimits)
     bridge_rate_hz: float = 15.0
     silence_s: float = 0.3
-    watch: tuple[str, ...] = ("arbiter", "executive")
+    watch: tuple[str, ...] = ("arbiter", "executive", "slam")
+    bridge_pose_timeout_s: float = 0.3
     watchdog_s: float = 0.3
+    pose_timeout_s: float = 0.3
     manual_hold_s: float = 0.5
     arbiter_rate_hz: float = 15.0
     source: str = "<defaults>"
@@ -183,13 +189,22 @@ class _Reader:
 
     def bus(self, doc: CommentedMap, robot: str) -> BusConfig:
         node = self.keys(doc.get("bus"), BUS_KEYS, "bus", doc, "bus")
-        data = {k: (list(v) if isinstance(v, CommentedSeq) else v) for k, v in node.items()}
+        data = {k: _plain(v) for k, v in node.items()}
         try:
-            return BusConfig.from_dict({**data, "robot": robot})
+            return BusConfig.from_dict({**data, "robot": robot}, self.base_dir)
         except (BusConfigError, TypeError) as exc:
             bad_key = next((k for k in node if str(node[k]) in str(exc)), None)
             raise self.fail(node if bad_key else doc, bad_key or "bus", f"bus.{bad_key}" if bad_key else "bus",
                             str(exc)) from None
+
+
+def _plain(value: Any) -> Any:
+    """ruamel's commented containers as plain lists and dicts (the bus config's tls section is one)."""
+    if isinstance(value, CommentedSeq):
+        return [_plain(v) for v in value]
+    if isinstance(value, CommentedMap):
+        return {str(k): _plain(v) for k, v in value.items()}
+    return value
 
 
 def parse_robot_config(text: str, path: str = "<robot config>", base_dir: Path | None = None) -> RobotConfig:
@@ -224,12 +239,15 @@ def parse_robot_config(text: str, path: str = "<robot config>", base_dir: Path |
         lcm_record=s["lcm"]["record"],
         scale=scale,
         joystick=JoystickScale(s["joystick"]["max_speed_mps"], math.radians(s["joystick"]["max_yaw_rate_dps"]),
-                               s["joystick"]["deadzone"]),
+                               s["joystick"]["deadzone"], int(s["joystick"]["estop_button"]),
+                               int(s["joystick"]["clear_button"])),
         limits=ArbiterLimits(s["limits"]["max_speed_mps"], math.radians(s["limits"]["max_yaw_rate_dps"])),
         bridge_rate_hz=s["bridge"]["rate_hz"],
         silence_s=s["bridge"]["silence_s"],
         watch=s["bridge"]["watch"],
+        bridge_pose_timeout_s=s["bridge"]["pose_timeout_s"],
         watchdog_s=s["arbiter"]["watchdog_s"],
+        pose_timeout_s=s["arbiter"]["pose_timeout_s"],
         manual_hold_s=s["arbiter"]["manual_hold_s"],
         arbiter_rate_hz=s["arbiter"]["rate_hz"],
         source=path,

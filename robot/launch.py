@@ -70,9 +70,11 @@ def start_robot(config: RobotConfig, clock: Clock | None = None, bus: Bus | None
         stack.nodes.append(LcmBridge(stack.bus, clock, lcm_url=config.lcm_url, scale=config.scale,
                                      joystick=config.joystick, channels=config.channels,
                                      silence_s=config.silence_s, rate_hz=config.bridge_rate_hz,
-                                     watch=config.watch, record=lcm_writer or stack.recorder))
+                                     watch=config.watch, pose_timeout_s=config.bridge_pose_timeout_s,
+                                     record=lcm_writer or stack.recorder))
         stack.nodes.append(ArbiterNode(stack.bus, clock, limits=config.limits, watchdog_s=config.watchdog_s,
-                                       manual_hold_s=config.manual_hold_s, rate_hz=config.arbiter_rate_hz))
+                                       manual_hold_s=config.manual_hold_s, pose_timeout_s=config.pose_timeout_s,
+                                       rate_hz=config.arbiter_rate_hz))
     except (RealSenseError, BridgeError) as exc:
         stack.close()
         raise RobotLaunchError(f"{config.source}: cannot start the robot side: {exc}") from exc

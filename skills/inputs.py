@@ -13,11 +13,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bus.clock import FUTURE_STAMP_TOLERANCE_S, nanoseconds
 from bus.gridmap import FREE, OCCUPIED, GridGeometry, classify
 from bus.node import Received
 from bus_schemas import sk8o_msgs_pb2 as m
 from skills.control.motion import Odometry
 
+
+_FUTURE_TOLERANCE_NS = nanoseconds(FUTURE_STAMP_TOLERANCE_S)
 
 
 @dataclass(frozen=True)
@@ -78,14 +81,36 @@ class InputSnapshot:
         tracking = self.tracking
         if tracking is None or tracking.state not in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED):
             return False
-        return 0.0 <= self.pose_age_s() <= stale_after_s
+        return self.pose_problem(stale_after_s) is None
 
     def pose_age_s(self) -> float:
-        """Age of the newest pose by its data timestamp (inf when there is none)."""
-        pose = self.pose
-        if pose is None:
+        """How old the newest pose is on this clock: inf when there is none or it cannot be trusted.
+
+        It is judged from the moment it was received, or from its data timestamp when that is older
+        (the SLAM's latency counts). A data timestamp further ahead of the receipt than
+        FUTURE_STAMP_TOLERANCE_S is invalid, never fresh: a skewed or faulty sender must not keep
+        a dead pose source looking alive.
+        """
+        r = self.latest.get("slam/pose")
+        if r is None:
             return math.inf
-        return (self.now_ns - pose.timestamp.ToNanoseconds()) / 1e9
+        data_ns = r.msg.timestamp.ToNanoseconds()
+        if data_ns - r.received_ns > _FUTURE_TOLERANCE_NS:
+            return math.inf
+        return (self.now_ns - min(r.received_ns, data_ns)) / 1e9
+
+    def pose_problem(self, stale_after_s: float) -> str | None:
+        """Why the newest pose may not be driven on (None when it may)."""
+        r = self.latest.get("slam/pose")
+        if r is None:
+            return "no pose yet"
+        ahead_s = (r.msg.timestamp.ToNanoseconds() - r.received_ns) / 1e9
+        if ahead_s > FUTURE_STAMP_TOLERANCE_S:
+            return f"pose stamped {ahead_s:.2f} s in the future (tolerance {FUTURE_STAMP_TOLERANCE_S:g} s)"
+        age_s = self.pose_age_s()
+        if not 0.0 <= age_s <= stale_after_s:
+            return f"pose {age_s:.2f} s old"
+        return None
 
     def robot_xy_yaw(self) -> tuple[float, float, float] | None:
         pose = self.pose
@@ -94,6 +119,10 @@ class InputSnapshot:
         return pose.robot.x_m, pose.robot.y_m, pose.robot.yaw_rad
 
     def refs(self) -> list[m.InputRef]:
-        out = [m.InputRef(topic=t, seq=r.seq, stamp_ns=r.stamp_ns) for t, r in sorted(self.latest.items())]
-        out += [m.InputRef(topic=c.topic, seq=c.seq, stamp_ns=c.stamp_ns) for c in self.commands]
-        return out
+        return [_ref(r) for _, r in sorted(self.latest.items())] + [_ref(c) for c in self.commands]
+
+
+def _ref(r: Received) -> m.InputRef:
+    """What `sk8o rerun` needs to find the message again and hand it over as the executive got it."""
+    return m.InputRef(topic=r.topic, seq=r.seq, stamp_ns=r.stamp_ns, received_ns=r.received_ns or 0,
+                      sender=r.sender)

@@ -41,15 +41,14 @@ class StopOnTrackingLoss(Skill):
     def update(self) -> Status:
         inputs = self.ctx.inputs
         tracking = inputs.tracking
-        age_s = inputs.pose_age_s()
         problem = None
         if tracking is None:
             problem = "no tracking state"
         elif tracking.state not in _GOOD:
             state = m.TrackingStatus.State.Name(tracking.state).lower()
             problem = f"tracking {state}" + (f" ({tracking.reason})" if tracking.reason else "")
-        elif age_s > self.params["stale_after_s"]:
-            problem = "no pose yet" if age_s == float("inf") else f"pose {age_s:.2f} s old"
+        else:
+            problem = inputs.pose_problem(self.params["stale_after_s"])
         if problem is None:
             if self._lost_since_ns is not None:
                 self._lost_since_ns = None

@@ -41,7 +41,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         bridge = LcmBridge(bus, lcm_url=args.lcm_url or config.lcm_url, scale=config.scale,
                            joystick=config.joystick, channels=config.channels, silence_s=config.silence_s,
-                           rate_hz=config.bridge_rate_hz, watch=config.watch, record=writer)
+                           rate_hz=config.bridge_rate_hz, watch=config.watch,
+                           pose_timeout_s=config.bridge_pose_timeout_s, record=writer)
     except (BridgeError, ScaleConfigError) as exc:
         print(f"sk8o bridge: {exc}", file=sys.stderr)
         bus.close()
@@ -56,4 +57,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _bus_options_given(args: argparse.Namespace) -> bool:
-    return any(getattr(args, k, None) for k in ("robot", "mode", "connect", "listen", "bus_config", "no_scouting"))
+    return any(getattr(args, k, None) for k in ("robot", "mode", "connect", "listen", "bus_config", "no_scouting",
+                                                "tls_root_ca", "tls_cert", "tls_key", "no_mtls", "access_control",
+                                                "zenoh_config"))

@@ -4,10 +4,16 @@ import math
 
 import pytest
 
-from robot.arbiter import Arbiter, ArbiterError, ArbiterLimits, Mode, VelocityRef
+from robot.arbiter import Arbiter as GatedArbiter
+from robot.arbiter import ArbiterError, ArbiterLimits, Mode, VelocityRef
 
 MS = 1_000_000
 LIMITS = ArbiterLimits()
+
+
+def Arbiter(**settings) -> GatedArbiter:  # noqa: N802 - reads like the class in the tests below
+    """An arbiter without the pose gate: these tests are about precedence (the gate has its own)."""
+    return GatedArbiter(pose_timeout_s=None, **settings)
 
 
 def test_fresh_auto_command_passes_through():
@@ -107,3 +113,33 @@ def test_invalid_settings_are_rejected():
         ArbiterLimits(max_speed_mps=-1.0)
     with pytest.raises(ArbiterError):
         Arbiter(watchdog_s=0.0)
+
+
+def test_autonomy_needs_a_live_pose_source_and_zeroes_within_its_timeout():
+    arb = GatedArbiter(pose_timeout_s=0.3)
+    arb.on_auto(VelocityRef(0.2, 0.1), 0)
+    out = arb.output(0)
+    assert (out.speed_mps, out.mode, out.reason) == (0.0, Mode.ZERO, "no pose from SLAM yet")
+    arb.on_pose_source(0, tracked=True)
+    assert arb.output(10 * MS).mode == Mode.AUTO
+    for t in range(50, 400, 50):  # autonomy keeps commanding; SLAM stays silent
+        arb.on_auto(VelocityRef(0.2, 0.1), t * MS)
+    assert arb.output(300 * MS).mode == Mode.AUTO
+    out = arb.output(301 * MS)
+    assert (out.speed_mps, out.yaw_rate_rps, out.mode) == (0.0, 0.0, Mode.WATCHDOG)
+    assert "no pose from SLAM for 0.30 s" in out.reason
+    arb.on_manual(VelocityRef(0.1, 0.0), 350 * MS)  # the joystick needs no SLAM
+    assert arb.output(360 * MS).mode == Mode.MANUAL
+
+
+def test_tracking_lost_clips_autonomy_to_the_blind_limits():
+    from skills.safety_rules import RETRACE_MAX_SPEED_MPS, RETRACE_MAX_YAW_RATE_RPS
+
+    arb = GatedArbiter()
+    arb.on_pose_source(0, tracked=False)
+    arb.on_auto(VelocityRef(-0.2, -1.0), 0)
+    out = arb.output(0)
+    assert out.mode == Mode.AUTO and out.limited
+    assert (out.speed_mps, out.yaw_rate_rps) == (-RETRACE_MAX_SPEED_MPS, -RETRACE_MAX_YAW_RATE_RPS)
+    with pytest.raises(ArbiterError):
+        GatedArbiter(pose_timeout_s=math.nan)

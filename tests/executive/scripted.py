@@ -28,11 +28,14 @@ class ScriptedRobot:
     tracking: int = m.TrackingStatus.OK
     odometry: bool = True  # the motor board reports measured motion
     blocked: bool = False  # pushing against something: wheels and camera see no motion
+    slam_alive: bool = True  # False: no new pose or tracking message arrives (SLAM killed)
+    slam_clock_ahead_s: float = 0.0  # the SLAM machine's clock runs this far ahead of the executive's
     now_ns: int = 1_000_000_000
     overrides: tuple[str, ...] = ()
     _seq: dict[str, int] = field(default_factory=dict)
     _grid: GridView | None = None
     _last_pose: Received | None = None  # held while tracking is lost: the pose goes stale
+    _last_tracking: Received | None = None  # held while SLAM is dead
     _speed: float = 0.0
     _yaw_rate: float = 0.0
     commands: list[tuple[float, float]] = field(default_factory=list)
@@ -51,12 +54,14 @@ class ScriptedRobot:
         self._seq[topic] = self._seq.get(topic, 0) + 1
         return self._seq[topic]
 
-    def _received(self, topic: str, msg) -> Received:
-        return Received(topic, msg, self.now_ns, self._next(topic), "script")
+    def _received(self, topic: str, msg, stamp_ns: int | None = None) -> Received:
+        stamp = self.now_ns if stamp_ns is None else stamp_ns
+        return Received(topic, msg, stamp, self._next(topic), "script", received_ns=self.now_ns)
 
     def snapshot(self) -> InputSnapshot:
+        slam_ns = self.now_ns + int(self.slam_clock_ahead_s * 1e9)
         pose = m.SlamPose(frame_id="map", yaw_rad=self.yaw, source="script")
-        pose.timestamp.FromNanoseconds(self.now_ns)
+        pose.timestamp.FromNanoseconds(slam_ns)
         pose.robot.x_m, pose.robot.y_m, pose.robot.yaw_rad = self.x, self.y, self.yaw
         tracking = m.TrackingStatus(state=self.tracking, backend="script")
         tracking.timestamp.FromNanoseconds(self.now_ns)
@@ -64,10 +69,13 @@ class ScriptedRobot:
                              measured_speed_mps=self._speed if self.odometry else 0.0,
                              measured_yaw_rate_rps=self._yaw_rate if self.odometry else 0.0)
         state.timestamp.FromNanoseconds(self.now_ns)
-        latest = {"robot/state": self._received("robot/state", state),
-                  "slam/tracking": self._received("slam/tracking", tracking)}
-        if self.tracking in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED):
-            latest["slam/pose"] = self._received("slam/pose", pose)
+        latest = {"robot/state": self._received("robot/state", state)}
+        if self.slam_alive:
+            self._last_tracking = self._received("slam/tracking", tracking, slam_ns)
+        if self._last_tracking is not None:
+            latest["slam/tracking"] = self._last_tracking
+        if self.slam_alive and self.tracking in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED):
+            latest["slam/pose"] = self._received("slam/pose", pose, slam_ns)
         elif self._last_pose is not None:
             latest["slam/pose"] = self._last_pose
         if "slam/pose" in latest:

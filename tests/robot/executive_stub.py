@@ -1,6 +1,9 @@
 """Child process standing in for the executive: liveliness token "executive", cmd/auto at 15 Hz until killed.
 
-Usage: executive_stub.py ENDPOINT SPEED_MPS YAW_RATE_RPS [client]
+With "slam" it also stands in for a tracking SLAM on the same machine (slam/pose at 15 Hz), which
+the arbiter and the bridge need before autonomy may move the robot.
+
+Usage: executive_stub.py ENDPOINT SPEED_MPS YAW_RATE_RPS [peer|client] [slam]
 """
 
 import sys
@@ -20,5 +23,8 @@ def tick() -> None:
 
 
 node.every(1.0 / 15.0, tick, name="cmd-auto")
+if "slam" in sys.argv[5:]:
+    slam = Node("slam", node.bus)
+    slam.every(1.0 / 15.0, lambda: slam.publish("slam/pose", m.SlamPose(source="executive-stub")), name="pose")
 print("ready", flush=True)
 node.spin()

@@ -43,6 +43,17 @@ def refs(lcm_url):
     c.close()
 
 
+def live_slam(bus) -> Node:
+    """A SLAM stand-in: a pose at 15 Hz, as a tracking SLAM publishes (the arbiter and the bridge need it)."""
+    slam = Node("slam", bus)
+    slam.every(1.0 / 15.0, lambda: slam.publish("slam/pose", m.SlamPose(source="test")), name="pose")
+    return slam
+
+
+def zero_reason(bridge: LcmBridge) -> str:
+    return bridge.last_sent.reason if bridge.last_sent is not None else ""
+
+
 def motors_publisher(node: Node, speed_mps: float, yaw_rate_rps: float, mode=m.MotorCommand.AUTO) -> None:
     def tick() -> None:
         node.publish("cmd/motors", m.MotorCommand(speed_mps=speed_mps, yaw_rate_rps=yaw_rate_rps, mode=mode))
@@ -87,7 +98,7 @@ def test_bridge_refuses_to_start_with_a_bad_scale(lcm_url):
 
 
 def test_core_zeroes_when_cmd_motors_goes_silent():
-    core = BridgeCore(silence_s=0.3)
+    core = BridgeCore(silence_s=0.3, pose_timeout_s=None)
     assert core.reference(0).bridge_zero  # nothing yet
     core.on_motors(0.25, 0.0, m.MotorCommand.AUTO, 0)
     assert core.reference(300 * MS).velocity_ref == pytest.approx(8.0)
@@ -96,13 +107,29 @@ def test_core_zeroes_when_cmd_motors_goes_silent():
 
 
 def test_core_zeroes_while_a_watched_node_is_gone_and_resumes_when_it_is_back():
-    core = BridgeCore()
+    core = BridgeCore(pose_timeout_s=None)
     core.on_motors(0.1, 0.1, m.MotorCommand.AUTO, 0)
     core.on_node_gone("executive")
     gone = core.reference(10 * MS)
     assert gone.bridge_zero and "executive" in gone.reason
     core.on_node_back("executive")
     assert not core.reference(10 * MS).bridge_zero
+
+
+def test_core_zeroes_autonomy_when_the_pose_source_goes_silent_but_not_the_joystick():
+    core = BridgeCore(silence_s=0.3, pose_timeout_s=0.3)
+    core.on_motors(0.25, 0.0, m.MotorCommand.AUTO, 0)
+    first = core.reference(0)
+    assert first.bridge_zero and first.reason == "no pose from SLAM yet"
+    core.on_pose_source(0)
+    assert core.reference(0).velocity_ref == pytest.approx(8.0)
+    for t in (100, 200, 300, 400):  # the arbiter (fooled, or dead with a stuck publisher) keeps sending
+        core.on_motors(0.25, 0.0, m.MotorCommand.AUTO, t * MS)
+    assert not core.reference(300 * MS).bridge_zero
+    late = core.reference(301 * MS)
+    assert late.bridge_zero and late.velocity_ref == 0.0 and "no pose from SLAM for 0.30 s" in late.reason
+    core.on_motors(0.25, 0.0, m.MotorCommand.MANUAL, 400 * MS)  # the joystick needs no SLAM
+    assert core.reference(400 * MS).velocity_ref == pytest.approx(8.0)
 
 
 def test_joystick_axes_scale_to_manual_limits_and_deadman_is_active():
@@ -149,7 +176,8 @@ def test_scaled_references_reach_an_independent_subscriber_and_lcm_logger(bus_pa
     log_path = tmp_path / "bridge.lcmlog"
     logger = subprocess.Popen([str(Path(lcm.LCM_BIN_DIR) / "lcm-logger"), f"--lcm-url={lcm_url}", "-q", "-f",
                                "--flush-interval=20", "-c", CH.motion_ref, str(log_path)])
-    sender = Node("motors-test", bus_a)
+    sender = Node("arbiter", bus_a)  # stands in for the arbiter
+    slam = live_slam(bus_a)
     bridge = LcmBridge(bus_b, lcm_url=lcm_url)
     try:
         wait_for_match(sender.publisher("cmd/motors"))
@@ -169,6 +197,7 @@ def test_scaled_references_reach_an_independent_subscriber_and_lcm_logger(bus_pa
     finally:
         bridge.close()
         sender.close()
+        slam.close()
         logger.send_signal(signal.SIGINT)
         logger.wait(timeout=5)
     events = [e for e in lcm.EventLog(str(log_path), "r") if e.channel == CH.motion_ref]
@@ -180,7 +209,8 @@ def test_scaled_references_reach_an_independent_subscriber_and_lcm_logger(bus_pa
 
 def test_bus_silence_makes_the_bridge_send_zero_itself(bus_pair, lcm_url, refs):
     bus_a, bus_b = bus_pair
-    sender = Node("motors-test", bus_a)
+    sender = Node("arbiter", bus_a)  # stands in for the arbiter
+    slam = live_slam(bus_a)
     bridge = LcmBridge(bus_b, lcm_url=lcm_url, silence_s=0.3)
     try:
         wait_for_match(sender.publisher("cmd/motors"))
@@ -189,14 +219,17 @@ def test_bus_silence_makes_the_bridge_send_zero_itself(bus_pair, lcm_url, refs):
         t_zero, zero = refs.wait_for(lambda r: r.bridge_zero, after=t_moving)
         assert zero.velocity_ref == 0.0
         assert 0.2 < t_zero - t_moving < 1.0  # silence_s after the last command, not before
+        assert "no cmd/motors" in zero_reason(bridge)
     finally:
         bridge.close()
         sender.close()
+        slam.close()
 
 
 def test_joystick_lcm_overrides_autonomy_through_the_arbiter(bus_pair, lcm_url, refs):
     bus_a, bus_b = bus_pair
     autonomy = Node("autonomy-test", bus_a)
+    slam = live_slam(bus_a)
     arbiter = ArbiterNode(bus_b, manual_hold_s=0.3)
     bridge = LcmBridge(bus_b, lcm_url=lcm_url, watch=("arbiter",))
     pad = lcm.LCM(lcm_url)
@@ -225,6 +258,7 @@ def test_joystick_lcm_overrides_autonomy_through_the_arbiter(bus_pair, lcm_url, 
         bridge.close()
         arbiter.close()
         autonomy.close()
+        slam.close()
 
 
 def test_robot_state_lcm_arrives_on_robot_state(bus_pair, lcm_url):
@@ -269,6 +303,7 @@ def test_raw_lcm_bytes_are_recorded_to_mcap(bus, lcm_url, refs, tmp_path):
 
 
 def test_killing_the_executive_zeroes_references_within_0_35_s(bus, endpoint, lcm_url, refs):
+    slam = live_slam(bus)
     arbiter = ArbiterNode(bus)
     bridge = LcmBridge(bus, lcm_url=lcm_url)
     child = subprocess.Popen([sys.executable, str(STUB), endpoint, "0.2", "0.1"],
@@ -286,5 +321,45 @@ def test_killing_the_executive_zeroes_references_within_0_35_s(bus, endpoint, lc
     finally:
         child.kill()
         child.wait(timeout=5)
+        bridge.close()
+        arbiter.close()
+        slam.close()
+
+
+def _pad(buttons: dict[int, bool], deadman: bool = False) -> joystick_t:
+    js = joystick_t()
+    js.deadman = deadman
+    js.num_buttons = 8
+    js.buttons = [bool(buttons.get(i, False)) for i in range(8)]
+    return js
+
+
+def test_the_local_pad_engages_the_estop_and_releases_it_only_with_the_deadman_held(bus_pair, lcm_url, refs):
+    """The pad is the local release path: its button press reaches the arbiter as cmd/estop/clear."""
+    bus_a, bus_b = bus_pair
+    arbiter = ArbiterNode(bus_b)
+    bridge = LcmBridge(bus_b, lcm_url=lcm_url, watch=("arbiter",))
+    pad = lcm.LCM(lcm_url)
+    sc = JoystickScale()
+    try:
+        assert wait_for_match(bridge.publisher("cmd/estop")) and wait_for_match(bridge.publisher("cmd/estop/clear"))
+
+        def press(buttons: dict[int, bool], deadman: bool, topic: str, count: int) -> None:
+            pad.publish(CH.joystick, _pad(buttons, deadman).encode())
+            pad.publish(CH.joystick, _pad({}, deadman).encode())  # released again
+            assert arbiter.wait_received(topic, count, 5.0), f"{topic} never reached the arbiter"
+
+        press({sc.estop_button: True}, False, "cmd/estop", 1)
+        assert arbiter.core.estop_engaged
+        # START without the dead-man: nothing is sent (the next press with it is message 1 on clear).
+        pad.publish(CH.joystick, _pad({sc.clear_button: True}, False).encode())
+        pad.publish(CH.joystick, _pad({}, False).encode())
+        press({sc.clear_button: True}, True, "cmd/estop/clear", 1)
+        assert not arbiter.core.estop_engaged
+        # One message each: the LCM messages are handled in order, so the first press's publication
+        # arrived long before the release was applied.
+        assert arbiter.stats()["cmd/estop/clear"]["received"] == 1
+        assert arbiter.stats()["cmd/estop"]["received"] == 1  # a press is one message, not one per frame
+    finally:
         bridge.close()
         arbiter.close()

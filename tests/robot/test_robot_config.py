@@ -78,3 +78,23 @@ def test_mistakes_name_file_line_and_key(text, line, key, message):
 def test_missing_file_is_reported_by_name(tmp_path):
     with pytest.raises(RobotConfigError, match="no such robot config file"):
         load_robot_config(tmp_path / "robot.yaml")
+
+
+def test_the_bus_section_takes_tls_with_paths_relative_to_the_config_file(tmp_path):
+    """The robot side can run the secure setup of docs/security.md from one robot config."""
+    certs = tmp_path / "certs"
+    certs.mkdir()
+    for name in ("ca.pem", "robot.pem", "robot.key"):
+        (certs / name).write_text("-----BEGIN-----\n")
+    config = tmp_path / "robot.yaml"
+    config.write_text(textwrap.dedent("""\
+        bus:
+          mode: client
+          connect: [tls/192.168.1.10:7447]
+          tls: {root_ca: certs/ca.pem, certificate: certs/robot.pem, private_key: certs/robot.key}
+        """))
+    bus = load_robot_config(config).bus
+    assert bus.tls is not None and bus.tls.root_ca == certs / "ca.pem" and bus.tls.mtls
+    config.write_text("bus:\n  tls: {root_ca: certs/missing.pem}\n")
+    with pytest.raises(RobotConfigError, match="missing.pem"):
+        load_robot_config(config)

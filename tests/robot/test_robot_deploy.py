@@ -112,7 +112,7 @@ def test_robot_and_executive_processes_exchange_over_a_router_in_client_mode(tmp
         viewer.subscribe("camera/rgbd", lambda r: frames.set())
         viewer.subscribe("cmd/motors", lambda r: motors.append(r.msg))
         expect_line(robot, "robot side running")
-        executive = spawn(str(STUB), router_ep, "0.2", "0.15", "client")
+        executive = spawn(str(STUB), router_ep, "0.2", "0.15", "client", "slam")
         procs.append(executive)
         expect_line(executive, "ready")
 
