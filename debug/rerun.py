@@ -201,8 +201,10 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
     period_s = control_period_s or float(meta.get("control_period_s", DEFAULT_CONTROL_PERIOD_S))
     executive = Executive(load_mission(mission_file, sets), period_s)
     collector = InputCollector()
-    inputs: dict[tuple[str, int], RecordedMessage] = {}
-    decoded: dict[tuple[str, int], Received] = {}
+    # Recorded inputs by (topic, seq, stamp): several senders of one topic (operator tools) each
+    # number their messages from 1, so the sequence number alone is ambiguous.
+    inputs: dict[tuple[str, int, int], RecordedMessage] = {}
+    decoded: dict[tuple[str, int, int], Received] = {}
     trees: list[RecordedMessage] = []
     recorded_result = "UNKNOWN"
     for r in rec.messages:
@@ -211,7 +213,7 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
         elif r.topic == "executive/status":
             recorded_result = m.MissionStatus.State.Name(r.decode().state)
         else:
-            inputs[(r.topic, r.seq)] = r
+            inputs[(r.topic, r.seq, r.publish_time_ns)] = r
     if not trees:
         raise RerunError(f"{rec.path}: no executive/tree snapshots to re-run")
     first: Divergence | None = None
@@ -222,14 +224,16 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
         recorded = r.decode()
         t_s = rec.rel_s(r.log_time_ns)
         for ref in recorded.inputs:
-            key = (ref.topic, ref.seq & 0xFFFFFFFF)
+            key = (ref.topic, ref.seq & 0xFFFFFFFF, ref.stamp_ns)
             received = decoded.get(key)
             if received is None:
                 found = inputs.get(key)
                 if found is None:
                     missing += 1
                     continue
-                received = Received(found.topic, found.decode(), found.publish_time_ns, ref.seq, "recording")
+                # Handed over as the executive got it: same stamp, same receipt time (pose freshness).
+                received = Received(found.topic, found.decode(), found.publish_time_ns, ref.seq,
+                                    ref.sender or "recording", ref.received_ns or found.publish_time_ns)
                 decoded[key] = received
             collector.offer(received)
         result = executive.tick(collector.take(recorded.timestamp.ToNanoseconds()))

@@ -41,6 +41,11 @@ class ExecutivePublisher:
             n.publish("perception/control", request, now)
         n.publish("cmd/auto", result.command, now)
         n.publish("executive/tree", result.snapshot, now)
+        for reply in result.replies[:-1]:  # verdicts a later command of the same tick replaced
+            earlier = m.MissionStatus()
+            earlier.CopyFrom(result.status)
+            n.publish("executive/status", reply.fill(earlier), now)
+        # A verdict counts as a change (Executive.tick), so the sender gets its answer at once.
         if (result.status_changed or self._last_status_ns is None
                 or now - self._last_status_ns >= STATUS_PERIOD_NS):
             n.publish("executive/status", result.status, now)
@@ -59,6 +64,8 @@ class ExecutivePublisher:
                                  state=executive.state if executive.finished else m.MissionStatus.ABORTED,
                                  reason=executive.reason if executive.finished else reason)
         status.timestamp.FromNanoseconds(now_ns)
+        if executive.last_reply is not None:
+            executive.last_reply.fill(status)
         self.node.publish("executive/status", status, now_ns)
 
 
@@ -96,6 +103,10 @@ class ExecutiveNode(Node):
             except Exception as exc:  # noqa: BLE001 - closing anyway
                 log.warning("could not publish the final stop: %s", exc)
         super().close()
+
+    def overruns(self) -> int:
+        """Ticks longer than the period (a slow tick also makes the timer late: counted once)."""
+        return max(self.tick_overruns, self.timer_overruns)
 
     def stats(self) -> dict:
         s = super().stats()

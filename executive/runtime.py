@@ -3,6 +3,10 @@
 `Executive.tick(snapshot)` handles operator commands, ticks the py_trees tree, catches any exception
 from a skill (zero command, mission FAILED, the executive keeps running) and returns what to publish.
 It reads no wall clock and no bus, so the same snapshots give the same results tick for tick.
+
+Every operator command gets a verdict (`CommandReply`): applied or not, and a short sentence why. The
+newest one rides on every MissionStatus (command_id, command_accepted, command_reply), so the sender
+(`sk8o mission`) can tell "paused" from "ignored: the mission already succeeded".
 """
 
 from __future__ import annotations
@@ -18,9 +22,27 @@ from executive.builder import build_tree
 from skills.context import ExecutiveContext, TickOutputs
 from executive.inputs import InputSnapshot
 from executive.mission.model import Mission
+from skills.goal_range import goal_problem
 
 S = m.MissionStatus
+C = m.OperatorCommand
 _TERMINAL = (S.SUCCEEDED, S.FAILED, S.ABORTED)
+_ACTION_WORDS = {C.START: "start", C.PAUSE: "pause", C.RESUME: "resume", C.ABORT: "abort", C.SET_GOAL: "goal"}
+_STATE_WORDS = {S.IDLE: "waiting for start", S.RUNNING: "running", S.PAUSED: "paused"}
+
+
+@dataclass(frozen=True)
+class CommandReply:
+    """The executive's verdict on one operator command: its sender's request id, applied or not, why."""
+
+    request_id: str
+    accepted: bool
+    text: str
+
+    def fill(self, status: m.MissionStatus) -> m.MissionStatus:
+        """Put this verdict on ``status`` (returned for chaining)."""
+        status.command_id, status.command_accepted, status.command_reply = self.request_id, self.accepted, self.text
+        return status
 
 
 @dataclass
@@ -31,6 +53,9 @@ class TickResult:
     status: m.MissionStatus
     status_changed: bool
     outputs: TickOutputs = field(default_factory=TickOutputs)
+    # This tick's verdicts in arrival order; ``status`` carries the last. A publisher sends one status
+    # per earlier verdict too, so two commands in one tick both get an answer.
+    replies: tuple[CommandReply, ...] = ()
 
 
 class Executive:
@@ -46,25 +71,57 @@ class Executive:
         self.state = S.RUNNING if autostart else S.IDLE
         self.reason = "started" if autostart else "waiting for start"
         self._last_status_key: tuple | None = None
+        self.last_reply: CommandReply | None = None  # the verdict on the newest operator command
+        self._replies = 0  # verdicts so far: each one is a status change, even when the state stays
 
     # --- operator ---------------------------------------------------------------------------------
-    def _apply_command(self, cmd: m.OperatorCommand) -> None:
+    def _apply_command(self, cmd: m.OperatorCommand) -> CommandReply:
+        """Apply one operator command if the mission's state allows it; the verdict either way."""
+        accepted, text = self._verdict(cmd)
+        reply = CommandReply(cmd.request_id, accepted, text)
+        self.last_reply = reply
+        self._replies += 1
+        return reply
+
+    def _verdict(self, cmd: m.OperatorCommand) -> tuple[bool, str]:
         a = cmd.action
         who = cmd.sender or "operator"
-        if self.state in _TERMINAL and a != m.OperatorCommand.SET_GOAL:
-            return
-        if a == m.OperatorCommand.START and self.state == S.IDLE:
+        why = f": {cmd.reason}" if cmd.reason else ""
+        word = _ACTION_WORDS.get(a)
+        if word is None:
+            return False, f"unknown command action {a}: ignored"
+        if self.state in _TERMINAL:
+            return False, f"mission already {S.State.Name(self.state).lower()}: {word} ignored"
+        now = _STATE_WORDS.get(self.state, S.State.Name(self.state).lower())
+        if a == C.START:
+            if self.state != S.IDLE:
+                return False, f"start ignored: mission is {now}, not waiting for start"
             self.state, self.reason = S.RUNNING, f"started by {who}"
-        elif a == m.OperatorCommand.PAUSE and self.state == S.RUNNING:
-            self.state, self.reason = S.PAUSED, f"paused by {who}" + (f": {cmd.reason}" if cmd.reason else "")
-        elif a == m.OperatorCommand.RESUME and self.state == S.PAUSED:
+            return True, "started"
+        if a == C.PAUSE:
+            if self.state != S.RUNNING:
+                return False, f"pause ignored: mission is {now}, not running"
+            self.state, self.reason = S.PAUSED, f"paused by {who}{why}"
+            return True, "paused"
+        if a == C.RESUME:
+            if self.state != S.PAUSED:
+                return False, f"resume ignored: mission is {now}, not paused"
             self.state, self.reason = S.RUNNING, f"resumed by {who}"
-        elif a == m.OperatorCommand.ABORT:
-            self.state, self.reason = S.ABORTED, f"aborted by {who}" + (f": {cmd.reason}" if cmd.reason else "")
+            return True, "resumed"
+        if a == C.ABORT:
+            self.state, self.reason = S.ABORTED, f"aborted by {who}{why}"
             self._halt()
-        elif a == m.OperatorCommand.SET_GOAL:
-            self.ctx.blackboard.set("goal", (cmd.goal.x, cmd.goal.y))
-            self.ctx.blackboard.set("goal_source", who)
+            return True, "aborted"
+        # SET_GOAL: an empty goal would read as (0, 0), the start; refuse it rather than drive there.
+        if not cmd.HasField("goal"):
+            return False, "goal refused: the command carries no goal"
+        x, y = cmd.goal.x, cmd.goal.y
+        problem = goal_problem(x, y)
+        if problem:
+            return False, f"goal refused: {problem}"
+        self.ctx.blackboard.set("goal", (x, y))
+        self.ctx.blackboard.set("goal_source", who)
+        return True, f"goal set to ({x:.2f}, {y:.2f}) m"
 
     def _halt(self) -> None:
         try:
@@ -79,8 +136,7 @@ class Executive:
         ctx.inputs = snapshot
         ctx.out = TickOutputs()
         ctx.current_skill = None
-        for c in snapshot.commands:
-            self._apply_command(c.msg)
+        replies = tuple(self._apply_command(c.msg) for c in snapshot.commands)
         ctx.observe_motion()
         if self.state == S.RUNNING:
             try:
@@ -105,10 +161,10 @@ class Executive:
         command.timestamp.FromNanoseconds(snapshot.now_ns)
         snap = self._snapshot(snapshot, command)
         status = self.status(snapshot)
-        key = (status.state, status.reason, status.active_skill)
+        key = (status.state, status.reason, status.active_skill, self._replies)
         changed = key != self._last_status_key
         self._last_status_key = key
-        return TickResult(self.tick_count, command, snap, status, changed, ctx.out)
+        return TickResult(self.tick_count, command, snap, status, changed, ctx.out, replies)
 
     def _snapshot(self, snapshot: InputSnapshot, command: m.VelocityCommand) -> m.TreeSnapshot:
         snap = m.TreeSnapshot(tick=self.tick_count, mission=self.mission.name,
@@ -129,6 +185,8 @@ class Executive:
                              tick=self.tick_count, replans=self.ctx.counters["replans"])
         st.timestamp.FromNanoseconds(snapshot.now_ns)
         st.active_skill = _active_skill(self.root) if self.state == S.RUNNING else ""
+        if self.last_reply is not None:
+            self.last_reply.fill(st)
         goal = self.ctx.goal()
         pose = snapshot.robot_xy_yaw()
         if goal is not None:

@@ -27,11 +27,12 @@ from foxglove_schemas_protobuf.Log_pb2 import Log
 from bus import Bus, BusConfig, Node, SimClock
 from bus.camera import D455_640x480, RgbdFrame, frame_to_msg
 from bus.clock import nanoseconds
-from bus.node import Received
+from bus.node import DIAGNOSTICS_PERIOD_S, Received
 from bus.recording import McapRecordingWriter
 from bus_schemas import sk8o_msgs_pb2 as m
 from executive.inputs import InputCollector
 from executive.mission import load_mission
+from executive.mission.worlds import mission_world
 from executive.node import ExecutivePublisher
 from executive.runtime import Executive
 from perception.node import PerceptionConfig
@@ -165,7 +166,7 @@ class ScenarioRunner:
         self.cfg = config
         self.status_cb = status
         self.mission = load_mission(config.mission, overrides=config.overrides)
-        world_name = config.world or self.mission.world or "lab"
+        world_name = config.world or mission_world(self.mission) or "lab"
         self.world = load_world(world_name)
         intr = D455_640x480 if (config.width, config.height) == (640, 480) else \
             D455_640x480.scaled(config.width, config.height)
@@ -195,8 +196,21 @@ class ScenarioRunner:
         self._camera_pub = self.nodes["sim"].publisher("camera/rgbd")
         for topic in ("sim/truth", "robot/state", "log", "cmd/estop"):
             self.nodes["sim"].publisher(topic)
+        if config.publish:  # `sk8o mission` reaches a sim as it reaches `sk8o run`
+            self.nodes["executive"].subscribe("executive/command", self._on_command)
 
     # --- plumbing ---------------------------------------------------------------------------------
+    def _on_command(self, received: Received) -> None:
+        """An operator command from the bus (a Zenoh thread): recorded as received, with its sender's
+        stamp and sequence (taps only see what the runner publishes), then applied by the next tick.
+
+        Lockstep runs without commands stay deterministic: nothing here runs unless one arrives.
+        """
+        if self.writer is not None:
+            self.writer.write(received.topic, received.msg.SerializeToString(), self.clock.now_ns(),
+                              received.stamp_ns, received.seq)
+        self.collector.offer(received)
+
     def _record(self, topic: str, payload: bytes, stamp_ns: int, seq: int) -> None:
         self.writer.write(topic, payload, self.clock.now_ns(), stamp_ns, seq)
 
@@ -242,6 +256,7 @@ class ScenarioRunner:
         wall0 = time.perf_counter()
         motor = m.MotorCommand()
         next_grid_ns = int(cfg.grid_period_s * 1e9)
+        next_diagnostics_ns = nanoseconds(DIAGNOSTICS_PERIOD_S)
         last_tracking_pub_ns = -10**18
         lost_s = paused_s = 0.0
         min_clearance = math.inf
@@ -278,13 +293,16 @@ class ScenarioRunner:
             out = self.pipeline.process(frame, truth.T_map_camera)
             if out.floor is not None:
                 self._publish("perception", "perception/floor", out.floor, now, True)
+            tracking_ok = out.tracking.state in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED)
             if out.pose is not None:
                 self._publish("perception", "slam/pose", out.pose, now, True)
+                self.arbiter.on_pose_source(now, True)
                 self.history.estimate_xy.append((out.pose.robot.x_m, out.pose.robot.y_m))
-            if out.tracking_changed or now - last_tracking_pub_ns >= 1e9:
+            # Every frame yields a pose or a tracking status: the arbiter hears SLAM is alive.
+            if out.tracking_changed or out.pose is None or now - last_tracking_pub_ns >= 1e9:
                 self._publish("perception", "slam/tracking", out.tracking, now, True)
+                self.arbiter.on_pose_source(now, tracking_ok)
                 last_tracking_pub_ns = now
-            tracking_ok = out.tracking.state in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED)
             if now >= next_grid_ns:
                 next_grid_ns += int(cfg.grid_period_s * 1e9)
                 self._publish("perception", "map/grid", self.pipeline.core.grid_message(now), now, True)
@@ -306,6 +324,10 @@ class ScenarioRunner:
                                    reason=o.reason, limited=o.limited)
             motor.timestamp.FromNanoseconds(now)
             self._publish("arbiter", "cmd/motors", motor, now)
+            if now >= next_diagnostics_ns:  # each node's counters, 1 Hz of sim time, as live nodes do
+                next_diagnostics_ns += nanoseconds(DIAGNOSTICS_PERIOD_S)
+                for node in self.nodes.values():
+                    node.publish_diagnostics()
 
             if not tracking_ok:
                 lost_s += PERIOD_S
@@ -324,6 +346,8 @@ class ScenarioRunner:
             self.executive.reason = f"sim time limit of {cfg.max_sim_s:.0f} s reached"
             final = self.executive.status(self.collector.take(self.clock.now_ns()))
             self._publish("executive", "executive/status", final, self.clock.now_ns())
+        for node in self.nodes.values():  # the final counters, whenever the run ended
+            node.publish_diagnostics()
         wall = time.perf_counter() - wall0
         return self._summary(wall, lost_s, paused_s, min_clearance, violations + self.auditor.violations)
 

@@ -12,6 +12,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from skills.goal_range import goal_problem
+
 __all__ = [
     "PARAM_TYPES",
     "UNIT_SUFFIXES",
@@ -146,7 +148,9 @@ def _point_problem(value: Any) -> str:
     for coord in coords:
         if not _is_number(coord) or not math.isfinite(coord):
             return f"point coordinates must be finite numbers in metres, got {coord!r}"
-    return ""
+    # A map-frame point (a goal, a waypoint) obeys the goal range: 1e308 m is a typo, not a place.
+    problem = goal_problem(float(coords[0]), float(coords[1]))
+    return f"point {problem}" if problem else ""
 
 
 def _type_name(value: Any) -> str:
