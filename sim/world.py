@@ -8,6 +8,10 @@ mistake raises :class:`WorldError` whose text is ``file:line:column: key: expect
 
 The map frame is the world frame moved so that the robot's start pose (x, y, yaw) is its origin
 (``T_world_map``); goals are written in the world frame and converted with :meth:`World.goals_map`.
+
+A world is named (``"lab"``: no path separator, no .yaml/.yml suffix) or is a path; ``resolve_world`` reads
+a relative path from a given folder (a mission's). Only a regular file of at most ``MAX_WORLD_BYTES`` is
+read, nesting and YAML alias expansion are bounded, so /dev/zero, a fifo or an alias bomb is a WorldError.
 """
 
 from __future__ import annotations
@@ -15,6 +19,8 @@ from __future__ import annotations
 import difflib
 import hashlib
 import math
+import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,12 +28,22 @@ from typing import Any
 import numpy as np
 from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
+from ruamel.yaml.composer import Composer
 from ruamel.yaml.error import MarkedYAMLError
+from ruamel.yaml.events import AliasEvent
 
 from bus.geometry import make_transform, rot_z
 from bus.gridmap import GridGeometry
 
 WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
+WORLD_SUFFIXES = (".yaml", ".yml")
+
+MAX_WORLD_BYTES = 64 * 1024
+"""A world file's size, checked before it is read (the shipped worlds are at most 6 kB)."""
+MAX_WORLD_DEPTH = 32
+"""Nesting of YAML lists and mappings (a world needs 5)."""
+MAX_WORLD_VALUES = 50_000
+"""Values a world expands to, counting each alias as the whole value it repeats."""
 
 # Procedural materials the renderer knows; a surface names one of them.
 TEXTURES = ("floor", "paint", "poster", "wood", "cabinet", "metal", "whiteboard", "concrete",
@@ -203,10 +219,25 @@ def list_worlds() -> list[str]:
     return sorted(p.stem for p in WORLDS_DIR.glob("*.yaml"))
 
 
+def is_world_name(ref: str | Path) -> bool:
+    """A shipped world's name ("lab"), not a path: no path separator and no .yaml/.yml suffix."""
+    text = str(ref)
+    separators = {"/", os.sep, os.altsep} - {None}
+    return not any(sep in text for sep in separators) and Path(text).suffix not in WORLD_SUFFIXES
+
+
+def resolve_world(ref: str, base_dir: str | Path | None) -> str:
+    """What load_world should get for `ref` written in a file in `base_dir`: a name as it is, a relative
+    path joined to base_dir (a mission's world is found next to the mission, wherever it is run from)."""
+    if is_world_name(ref) or base_dir is None or Path(ref).is_absolute():
+        return ref
+    return str(Path(base_dir) / ref)
+
+
 def load_world(name_or_path: str | Path) -> World:
     """Load and validate a world by name (``"lab"``) or by path to a YAML file."""
     path = Path(name_or_path)
-    if path.suffix not in (".yaml", ".yml"):
+    if is_world_name(name_or_path):
         candidate = WORLDS_DIR / f"{name_or_path}.yaml"
         if not candidate.exists():
             names = list_worlds()
@@ -215,17 +246,116 @@ def load_world(name_or_path: str | Path) -> World:
             raise WorldError(str(name_or_path), 0, 0, "world",
                              f"expected one of {', '.join(names)} or a .yaml path{hint}")
         path = candidate
-    if not path.exists():
-        raise WorldError(str(path), 0, 0, "world", "file does not exist")
-    text = path.read_text()
+    text = _read_world_text(path)
+    yaml = YAML(typ="rt")
+    yaml.Composer = _DepthComposer
     try:
-        doc = YAML(typ="rt").load(text)
+        doc = yaml.load(text)
+    except _TooDeep as exc:
+        raise WorldError(str(path), exc.mark.line + 1, exc.mark.column + 1, "yaml",
+                         f"nested deeper than {MAX_WORLD_DEPTH} levels") from None
+    except RecursionError:  # defensive: _DepthComposer stops long before
+        raise WorldError(str(path), 1, 1, "yaml", "nested too deeply to read") from None
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else 0
         col = mark.column + 1 if mark else 0
         raise WorldError(str(path), line, col, "yaml", f"not valid YAML: {exc.problem}") from None
+    _check_expansion(doc, str(path))
     return _Parser(str(path)).world(doc, default_name=path.stem)
+
+
+def _read_world_text(path: Path) -> str:
+    """The file's text, read only when it is a regular file within MAX_WORLD_BYTES (never blocks on a
+    fifo, never reads /dev/zero); WorldError with line 0 otherwise."""
+    def fail(message: str) -> WorldError:
+        return WorldError(str(path), 0, 0, "world", message)
+
+    try:
+        before = os.stat(path)
+        if not stat.S_ISREG(before.st_mode):
+            raise fail(f"not a regular file ({_file_kind(before.st_mode)})")
+        if before.st_size > MAX_WORLD_BYTES:
+            raise fail(f"larger than {MAX_WORLD_BYTES // 1024} KiB ({before.st_size} bytes), the limit for a world")
+        with os.fdopen(os.open(path, os.O_RDONLY | os.O_NONBLOCK), "rb") as handle:
+            opened = os.fstat(handle.fileno())
+            if not stat.S_ISREG(opened.st_mode):
+                raise fail(f"not a regular file ({_file_kind(opened.st_mode)})")
+            data = handle.read(MAX_WORLD_BYTES + 1)
+    except FileNotFoundError:
+        raise fail("file does not exist") from None
+    except OSError as exc:
+        raise fail(f"cannot read it: {exc.strerror or exc}") from None
+    if len(data) > MAX_WORLD_BYTES:
+        raise fail(f"larger than {MAX_WORLD_BYTES // 1024} KiB, the limit for a world")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise WorldError(str(path), line, column, "yaml", "not UTF-8 text") from None
+
+
+def _file_kind(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a directory"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISFIFO(mode):
+        return "a fifo"
+    return "a socket" if stat.S_ISSOCK(mode) else "not a plain file"
+
+
+class _TooDeep(Exception):
+    """Composing stopped at the event (`mark`) that would nest past MAX_WORLD_DEPTH."""
+
+    def __init__(self, mark: Any) -> None:
+        super().__init__("nested too deeply")
+        self.mark = mark
+
+
+class _DepthComposer(Composer):
+    """ruamel's composer, stopped before nesting passes MAX_WORLD_DEPTH (and Python's recursion limit)."""
+
+    def __init__(self, loader: Any = None) -> None:
+        super().__init__(loader)
+        self.nesting = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        event = self.parser.peek_event()
+        if isinstance(event, AliasEvent):
+            return super().compose_node(parent, index)
+        if self.nesting >= MAX_WORLD_DEPTH:
+            raise _TooDeep(event.start_mark)
+        self.nesting += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.nesting -= 1
+
+
+def _check_expansion(doc: Any, path: str) -> None:
+    """Refuse a document whose aliases repeat values past MAX_WORLD_VALUES, at the top-level key where
+    the count runs out: the loader walks every repeat, so a small file could otherwise cost minutes."""
+    if not isinstance(doc, CommentedMap):
+        return
+    left = MAX_WORLD_VALUES
+    for key in doc:
+        stack = [doc[key]]
+        while stack:
+            value = stack.pop()
+            left -= 1
+            if left < 0:
+                try:
+                    line, col = doc.lc.key(key)
+                except (KeyError, TypeError):  # a key merged in with <<: no position of its own
+                    line, col = 0, 0
+                raise WorldError(path, line + 1, col + 1, str(key),
+                                 f"the world expands to more than {MAX_WORLD_VALUES} values (through YAML aliases?)")
+            if isinstance(value, dict):
+                stack.extend(value.values())
+            elif isinstance(value, list):
+                stack.extend(value)
 
 
 # --- validation -------------------------------------------------------------------------------
@@ -445,4 +575,5 @@ def _show(value: Any) -> str:
         return f"[{', '.join(_show(v) for v in value)}]" if len(value) <= 4 else f"a list of {len(value)}"
     if value is None:
         return "nothing"
-    return repr(value)
+    text = repr(value)
+    return text if len(text) <= 60 else f"{text[:60]}... ({len(text)} characters)"

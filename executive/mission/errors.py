@@ -5,13 +5,45 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable
 
-__all__ = ["MissionError", "MissionErrors", "nearest"]
+__all__ = ["MissionError", "MissionErrors", "nearest", "listing", "clip"]
+
+_MAX_NAME = 100
+"""Longer words are not misspelt names; comparing them costs time quadratic in their length."""
+_MAX_CANDIDATES = 100
+"""Names compared per suggestion: a file with thousands of names must not make each error cost seconds."""
+_MAX_LISTED = 20
+"""Names listed in an `expected:` line before it says how many there are in all."""
 
 
 def nearest(word: str, candidates: Iterable[str]) -> str | None:
-    """The closest valid name to a typo (difflib ratio >= 0.6), for "did you mean ...?"."""
-    matches = difflib.get_close_matches(word, sorted(set(candidates)), n=1, cutoff=0.6)
+    """The closest valid name to a typo (difflib ratio >= 0.6), for "did you mean ...?".
+
+    Of many candidates only the _MAX_CANDIDATES closest in length are compared.
+    """
+    if len(word) > _MAX_NAME:
+        return None
+    names = sorted({name for name in candidates if len(name) <= _MAX_NAME})
+    if len(names) > _MAX_CANDIDATES:
+        names = sorted(names, key=lambda name: abs(len(name) - len(word)))[:_MAX_CANDIDATES]
+    matches = difflib.get_close_matches(word, names, n=1, cutoff=0.6)
     return matches[0] if matches else None
+
+
+def clip(text: str, limit: int = 60) -> str:
+    """A name or value short enough to quote in a one-line message."""
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
+
+
+def listing(names: Iterable[str], prefix: str = "") -> str:
+    """Names for an `expected:` line, comma-separated; past _MAX_LISTED it ends with how many in all."""
+    shown: list[str] = []
+    count = 0
+    for name in names:
+        count += 1
+        if count <= _MAX_LISTED:
+            shown.append(prefix + name)
+    more = f", ... ({count} in all)" if count > _MAX_LISTED else ""
+    return ", ".join(shown) + more
 
 
 class MissionError(Exception):

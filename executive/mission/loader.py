@@ -4,6 +4,11 @@ Order of work: read YAML safely with positions, read the header and the paramete
 `--set` overrides, check every subtree definition once, then build the tree, expanding subtree calls with
 their arguments and substituting `$references`. Nothing raises until the end: `load_mission` raises one
 MissionErrors with all problems sorted by position; `validate_text` returns them.
+
+Subtree calls multiply: two calls per level make a million nodes in 20 levels. So nodes and list values are
+counted as they are built, and the first one past a bound of executive.mission.limits stops the load with a
+single error at the call (or value) that crossed it; nothing past the bound is built. `validate_file` also
+checks the world the mission names (executive.mission.worlds).
 """
 
 from __future__ import annotations
@@ -17,14 +22,18 @@ from pathlib import Path
 from typing import Any
 
 import skills.catalogue  # noqa: F401  (registers the skills)
-from executive.mission.errors import MissionError, MissionErrors, nearest
+from executive.mission.errors import MissionError, MissionErrors, clip, listing, nearest
 from executive.mission.kinds import KINDS, KindSpec
+from executive.mission.limits import (MAX_CHECKED_NODES, MAX_ERRORS, MAX_FILE_BYTES, MAX_TREE_DEPTH,
+                                      MAX_TREE_NODES, MAX_TREE_VALUES, FileTooBig, NotARegularFile, kib,
+                                      read_bounded)
 from executive.mission.model import Mission, NodeSpec
 from executive.mission.overrides import Override, parse_override
-from executive.mission.yamlsource import Pos, YMap, YScalar, YSeq, YValue, plain, read_yaml
+from executive.mission.yamlsource import Pos, YMap, YScalar, YSeq, YValue, plain, read_yaml, too_many_errors
 from skills.spec import PARAM_TYPES, SKILLS, UNIT_SUFFIXES, Param, SkillSpec, SpecError, check_value
 
-__all__ = ["load_mission", "load_mission_text", "validate_file", "validate_text", "TOP_KEYS"]
+__all__ = ["load_mission", "load_mission_text", "read_mission_file", "validate_file", "validate_text",
+           "TOP_KEYS"]
 
 TOP_KEYS = ("mission", "parameters", "subtrees", "tree")
 HEADER_KEYS = ("name", "description", "world")
@@ -58,6 +67,37 @@ class _Subtree:
     params: dict[str, _Binding]
     tree: YValue | None
     pos: Pos
+
+
+class _Refused(Exception):
+    """A bound of the expanded tree was crossed: the load stops with this one error."""
+
+    def __init__(self, error: MissionError) -> None:
+        super().__init__(str(error))
+        self.error = error
+
+
+class _TooManyErrors(Exception):
+    """MAX_ERRORS different errors are recorded; `pos` is where the next one was found."""
+
+    def __init__(self, pos: Pos) -> None:
+        super().__init__(f"too many errors at {pos}")
+        self.pos = pos
+
+
+def _items(value: Any, limit: int) -> int:
+    """How many items the lists and mappings in `value` hold, counting at most just past `limit`."""
+    count = 0
+    stack = [value]
+    while stack and count <= limit:
+        item = stack.pop()
+        if isinstance(item, Mapping):
+            count += len(item)
+            stack.extend(item.values())
+        elif isinstance(item, (list, tuple)):
+            count += len(item)
+            stack.extend(item)
+    return count
 
 
 def _contains_unbound(value: Any) -> bool:
@@ -117,16 +157,65 @@ class _Checker:
         self.errors: list[MissionError] = []
         self.subtrees: dict[str, _Subtree] = {}
         self.globals: dict[str, _Binding] = {}
+        self.world: tuple[str, Pos] | None = None  # the header's world and where it is written
+        self.places: set[tuple[str, int, int, str | None]] = set()  # where errors are, as _unique sees them
+        self.expanding = "the tree"  # what is being built: the tree, or a subtree checked on its own
+        self.calls: list[tuple[str, Pos]] = []  # the subtree calls being expanded, innermost last
+        self.built = 0  # nodes of the current expansion
+        self.depth = 0  # nodes from the root of the current expansion down to the one being built
+        self.built_total = 0  # nodes built in all
+        self.values_total = 0  # list and mapping items in parameter values, in all
 
     # -- reporting ---------------------------------------------------------------------------------
+    def adopt(self, errors: Sequence[MissionError]) -> None:
+        """Errors found before checking (reading the YAML) count towards MAX_ERRORS too."""
+        self.errors.extend(errors)
+        self.places.update((e.file, e.line, e.column, e.key) for e in errors)
+
     def error(self, pos: Pos, message: str, *, key: str | None = None, expected: str | None = None,
               suggestion: str | None = None) -> None:
+        place = (pos.file, pos.line, pos.column, key)
+        if place not in self.places and len(self.places) >= MAX_ERRORS:
+            raise _TooManyErrors(pos)
+        self.places.add(place)
         self.errors.append(MissionError(pos.file, pos.line, pos.column, message, key=key,
                                         expected=expected, suggestion=suggestion))
 
     def unknown_key(self, key: str, pos: Pos, where: str, valid: Sequence[str]) -> None:
-        self.error(pos, f"unknown key '{key}' in {where}", key=key,
-                   expected=", ".join(valid) if valid else "no keys", suggestion=nearest(key, valid))
+        self.error(pos, f"unknown key '{clip(key)}' in {where}", key=key,
+                   expected=listing(valid) if valid else "no keys", suggestion=nearest(key, valid))
+
+    # -- bounds ------------------------------------------------------------------------------------
+    def start_expansion(self, what: str) -> None:
+        self.expanding = what
+        self.built = 0
+
+    def count_node(self, pos: Pos) -> None:
+        """One more node built; past MAX_TREE_NODES (or MAX_CHECKED_NODES in all) the load stops here."""
+        self.built += 1
+        self.built_total += 1
+        if self.built <= MAX_TREE_NODES and self.built_total <= MAX_CHECKED_NODES \
+                and self.depth <= MAX_TREE_DEPTH:
+            return
+        at = f" at this call of subtree '{self.calls[-1][0]}'" if self.calls else ""
+        where = self.calls[-1][1] if self.calls else pos
+        if self.depth > MAX_TREE_DEPTH:  # a chain of subtrees; deeper would reach Python's recursion limit
+            message = f"{self.expanding} nests more than {MAX_TREE_DEPTH} nodes deep{at}"
+        elif self.built > MAX_TREE_NODES:
+            message = (f"{self.expanding} expands to more than {MAX_TREE_NODES} nodes{at}"
+                       + (" (every call copies the subtree's whole tree)" if at else ""))
+        else:
+            message = (f"checking the subtrees builds more than {MAX_CHECKED_NODES} nodes in all{at} "
+                       "(each subtree is checked on its own and again at every call)")
+        raise _Refused(MissionError(where.file, where.line, where.column, message))
+
+    def count_values(self, count: int, pos: Pos, what: str) -> None:
+        """More list or mapping items copied into parameter values; past MAX_TREE_VALUES the load stops."""
+        self.values_total += count
+        if self.values_total > MAX_TREE_VALUES:
+            raise _Refused(MissionError(pos.file, pos.line, pos.column,
+                                        f"the tree's parameters hold more than {MAX_TREE_VALUES} list and point "
+                                        f"values at {what} (every use copies the whole value)"))
 
     # -- document ----------------------------------------------------------------------------------
     def document(self, root: YValue, overrides: Sequence[Override]) -> Mission | None:
@@ -149,13 +238,15 @@ class _Checker:
                        expected="tree: a node, e.g. a sequence of skills")
             return None
         scope = dict(self.globals)
+        self.start_expansion("the tree")
         tree = self.node(tree_value, scope, ())
         if tree is None or header is None:
             return None
         name, description, world = header
         parameters = {key: binding.value for key, binding in self.globals.items() if binding.param}
+        line, column = (self.world[1].line, self.world[1].column) if self.world else (0, 0)
         return Mission(name=name, description=description, world=world, parameters=parameters, tree=tree,
-                       file=self.file, subtrees=tuple(self.subtrees))
+                       file=self.file, subtrees=tuple(self.subtrees), world_line=line, world_column=column)
 
     def header(self, root: YMap) -> tuple[str, str, str | None] | None:
         value = root.values.get("mission")
@@ -173,10 +264,12 @@ class _Checker:
         texts: dict[str, str | None] = {}
         for key in HEADER_KEYS:
             item = value.values.get(key)
-            if item is None:
+            if item is None or (isinstance(item, YScalar) and item.rejected):  # rejected: already reported
                 texts[key] = None
             elif isinstance(item, YScalar) and isinstance(item.value, str):
                 texts[key] = item.value
+                if key == "world":
+                    self.world = (item.value, item.pos)
             else:
                 self.error(item.pos, f"mission {key} must be a string", key=key, expected="a string")
                 texts[key] = None
@@ -269,7 +362,7 @@ class _Checker:
             return _Binding(param, Unbound(param), key_pos)
         problem = check_value(param, default)
         if problem:
-            self.error(positions["default"], f"default of parameter '{name}': {problem}", key=name,
+            self.error(positions["default"], f"default of parameter '{name}': {clip(problem, 300)}", key=name,
                        expected=param.describe())
             return None
         return _Binding(param, _normalise(param, default), positions["default"])
@@ -284,7 +377,7 @@ class _Checker:
             return  # its declaration error is already reported
         if binding is None:
             self.error(pos, f"--set {override.text}: the mission has no parameter '{override.path[0]}'",
-                       key=override.path[0], expected=", ".join(self.globals) or "no parameters",
+                       key=override.path[0], expected=listing(self.globals) or "no parameters",
                        suggestion=nearest(override.path[0], self.globals))
             return
         value = copy.deepcopy(binding.value)
@@ -312,7 +405,7 @@ class _Checker:
                     return
         problem = check_value(binding.param, value)
         if problem:
-            self.error(pos, f"--set {override.text}: {problem}", key=override.path[0],
+            self.error(pos, f"--set {override.text}: {clip(problem, 300)}", key=override.path[0],
                        expected=binding.param.describe())
             return
         self.globals[override.path[0]] = _Binding(binding.param, _normalise(binding.param, value), pos)
@@ -351,15 +444,18 @@ class _Checker:
             return
         scope = dict(self.globals)
         scope.update(subtree.params)
+        self.start_expansion(f"subtree '{subtree.name}'")
         self.node(subtree.tree, scope, (subtree.name,))
 
     # -- references --------------------------------------------------------------------------------
     def resolve(self, value: YValue, scope: Mapping[str, _Binding]) -> Any:
         """The plain value with every `$name` / `$name.field` substituted; _INVALID after an error."""
         if isinstance(value, YSeq):
+            self.count_values(len(value.items), value.pos, "this list")
             items = [self.resolve(item, scope) for item in value.items]
             return _INVALID if any(item is _INVALID for item in items) else items
         if isinstance(value, YMap):
+            self.count_values(len(value.order), value.pos, "this mapping")
             result = {key: self.resolve(item, scope) for key, _, item in value.items()}
             return _INVALID if any(item is _INVALID for item in result.values()) else result
         if value.rejected:
@@ -377,9 +473,10 @@ class _Checker:
         name, fields = match.group(1), [part for part in match.group(2).split(".") if part]
         binding = scope.get(name)
         if binding is None:
-            self.error(value.pos, f"unknown reference '${name}'", key=raw,
-                       expected=", ".join("$" + key for key in scope) or "no parameters are declared",
-                       suggestion=("$" + nearest(name, scope)) if nearest(name, scope) else None)
+            near = nearest(name, scope)
+            self.error(value.pos, f"unknown reference '${clip(name)}'", key=raw,
+                       expected=listing(scope, prefix="$") or "no parameters are declared",
+                       suggestion="$" + near if near else None)
             return _INVALID
         current = binding.value
         if current is _INVALID:
@@ -402,8 +499,11 @@ class _Checker:
                 continue
             else:
                 current = None
-            self.error(value.pos, f"reference '{raw}': parameter '{name}' has no field '{part}'", key=raw)
+            self.error(value.pos, f"reference '{clip(raw)}': parameter '{name}' has no field '{clip(part)}'",
+                       key=raw)
             return _INVALID
+        if isinstance(current, (Mapping, list, tuple)):
+            self.count_values(_items(current, MAX_TREE_VALUES), value.pos, f"this use of {clip(raw)}")
         return current
 
     # -- tree nodes --------------------------------------------------------------------------------
@@ -411,16 +511,26 @@ class _Checker:
         return [*KINDS, *SKILLS, *self.subtrees]
 
     def node(self, value: YValue, scope: Mapping[str, _Binding], stack: tuple[str, ...]) -> NodeSpec | None:
+        """The node built from `value`, counted against the bounds on size and depth (None after an error)."""
+        self.depth += 1
+        try:
+            self.count_node(value.pos)
+            return self.build(value, scope, stack)
+        finally:
+            self.depth -= 1
+
+    def build(self, value: YValue, scope: Mapping[str, _Binding], stack: tuple[str, ...]) -> NodeSpec | None:
         if isinstance(value, YScalar) and isinstance(value.value, str):
             kind, body, pos = value.value, None, value.pos
         elif isinstance(value, YMap) and len(value.order) == 1:
             kind = value.order[0]
             body, pos = value.values[kind], value.keys[kind]
         elif isinstance(value, YMap):
-            known = [key for key in value.order if key in self.all_kinds()]
+            kinds = set(self.all_kinds())
+            known = [key for key in value.order if key in kinds]
             hint = (f"; '{known[0]}' looks like a node kind, so the other keys may need to be indented "
                     "under it") if known and value.order else ""
-            got = ", ".join(value.order) if value.order else "an empty mapping"
+            got = listing(clip(key) for key in value.order) if value.order else "an empty mapping"
             self.error(value.pos, f"a tree node is a mapping with exactly one key, the node kind; got {got}"
                        f"{hint}", expected="e.g. 'follow_carrot: {max_speed_mps: 0.2}'")
             return None
@@ -437,9 +547,9 @@ class _Checker:
             return self.skill(SKILLS[kind], body, pos, scope)
         if kind in self.subtrees:
             return self.subtree_call(self.subtrees[kind], body, pos, scope, stack)
-        self.error(pos, f"unknown node kind '{kind}'", key=kind,
+        self.error(pos, f"unknown node kind '{clip(kind)}'", key=kind,
                    expected="a skill (" + ", ".join(SKILLS) + "), a composite or decorator ("
-                   + ", ".join(KINDS) + ")" + (", or a subtree (" + ", ".join(self.subtrees) + ")"
+                   + ", ".join(KINDS) + ")" + (", or a subtree (" + listing(self.subtrees) + ")"
                                                if self.subtrees else ""),
                    suggestion=nearest(kind, self.all_kinds()))
         return None
@@ -449,6 +559,8 @@ class _Checker:
             item = body.values["name"]
             if isinstance(item, YScalar) and isinstance(item.value, str) and item.value.strip():
                 return item.value
+            if isinstance(item, YScalar) and item.rejected:
+                return default  # its error is already reported
             self.error(item.pos, "a node's 'name' must be a non-empty string", key="name")
         return default
 
@@ -520,7 +632,7 @@ class _Checker:
             return True
         problem = check_value(param, value)
         if problem:
-            self.error(item.pos, f"{owner} parameter '{param.name}': {problem}{source}", key=param.name,
+            self.error(item.pos, f"{owner} parameter '{param.name}': {clip(problem, 300)}{source}", key=param.name,
                        expected=param.describe())
             return False
         return True
@@ -646,7 +758,7 @@ class _Checker:
                 body = None
             else:
                 self.error(body.pos, f"the arguments of subtree {subtree.name} must be a mapping",
-                           expected=", ".join(subtree.params) or "no arguments ({})")
+                           expected=listing(subtree.params) or "no arguments ({})")
                 return None
         name = self.display_name(body, subtree.name)
         specs = [binding.param for binding in subtree.params.values() if binding.param is not None]
@@ -658,9 +770,13 @@ class _Checker:
             value = args.get(key, binding.value)
             inner[key] = _Binding(binding.param, value, pos)
         first_new = len(self.errors)
-        root = self.node(subtree.tree, inner, (*stack, subtree.name))
-        for index in range(first_new, len(self.errors)):
-            self.errors[index] = _called_from(self.errors[index], subtree.name, pos)
+        self.calls.append((subtree.name, pos))
+        try:
+            root = self.node(subtree.tree, inner, (*stack, subtree.name))
+        finally:  # also when too many errors stop the load: the ones so far still say which call
+            self.calls.pop()
+            for index in range(first_new, len(self.errors)):
+                self.errors[index] = _called_from(self.errors[index], subtree.name, pos)
         if root is None:
             return None
         return NodeSpec(subtree.name, "subtree", name, args, (root,), pos.file, pos.line, pos.column)
@@ -692,7 +808,8 @@ def _unique(errors: Sequence[MissionError]) -> list[MissionError]:
 def _show(value: Any) -> str:
     if isinstance(value, float) and math.isfinite(value):
         return f"{value:g}"
-    return repr(value)
+    return clip(repr(value))
+
 
 
 def validate_text(text: str, file: str = "<mission>", overrides: Sequence[str] = ()) -> list[MissionError]:
@@ -704,34 +821,85 @@ def validate_text(text: str, file: str = "<mission>", overrides: Sequence[str] =
     return []
 
 
-def load_mission_text(text: str, file: str = "<mission>", overrides: Sequence[str] = ()) -> Mission:
-    """Load and validate mission YAML text; raises MissionErrors listing every problem."""
+@dataclass
+class _Outcome:
+    """What checking a mission's text found; `world` is the header's world when the load was not refused."""
+
+    mission: Mission | None
+    errors: list[MissionError]
+    world: tuple[str, Pos] | None
+
+
+def _check(text: str, file: str, overrides: Sequence[str]) -> _Outcome:
     root, errors = read_yaml(text, file)
     checker = _Checker(file)
-    checker.errors.extend(errors)
+    checker.adopt(errors)
     parsed = [parse_override(item, index) for index, item in enumerate(overrides)]
-    mission = checker.document(root, parsed) if root is not None else None
-    if checker.errors:
-        raise MissionErrors(_unique(checker.errors))
-    if mission is None:  # defensive: a failed build always records why
+    try:
+        mission = checker.document(root, parsed) if root is not None else None
+    except _Refused as refused:
+        return _Outcome(None, [refused.error], None)
+    except _TooManyErrors as stop:
+        kept = _unique(checker.errors)[:MAX_ERRORS]
+        return _Outcome(None, [*kept, too_many_errors(stop.pos)], checker.world)
+    return _Outcome(mission, _unique(checker.errors), checker.world)
+
+
+def load_mission_text(text: str, file: str = "<mission>", overrides: Sequence[str] = ()) -> Mission:
+    """Load and validate mission YAML text; raises MissionErrors listing every problem."""
+    outcome = _check(text, file, overrides)
+    if outcome.errors:
+        raise MissionErrors(outcome.errors)
+    if outcome.mission is None:  # defensive: a failed build always records why
         raise MissionErrors([MissionError(file, 1, 1, "the mission could not be loaded")])
-    return mission
+    return outcome.mission
+
+
+def read_mission_file(path: str | Path) -> str:
+    """The text of a mission file, read only when it is a regular file within MAX_FILE_BYTES.
+
+    Checked before reading, so a huge file, /dev/zero or a fifo costs nothing; raises MissionErrors.
+    """
+    file = str(path)
+    try:
+        data = read_bounded(path, MAX_FILE_BYTES)
+    except FileTooBig as exc:
+        raise MissionErrors([MissionError(file, 1, 1, f"the mission file is larger than {kib(MAX_FILE_BYTES)} "
+                                          f"({exc.size} bytes), the limit for a mission")]) from None
+    except NotARegularFile as exc:
+        raise MissionErrors([MissionError(file, 1, 1, f"the mission file is {exc}")]) from None
+    except OSError as exc:
+        raise MissionErrors([MissionError(file, 1, 1, f"cannot read the mission file: {exc}")]) from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
+        raise MissionErrors([MissionError(file, line, column, f"the mission file is not UTF-8 text: byte "
+                                          f"0x{data[exc.start]:02x} cannot be read")]) from None
+    return text.replace("\r\n", "\n").replace("\r", "\n")  # as text mode reads it
 
 
 def load_mission(path: str | Path, overrides: Sequence[str] = ()) -> Mission:
     """Load and validate a mission file; `overrides` are `--set` texts like "goal.x=4.0"."""
-    file = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MissionErrors([MissionError(file, 1, 1, f"cannot read the mission file: {exc}")]) from exc
-    return load_mission_text(text, file, overrides)
+    return load_mission_text(read_mission_file(path), str(path), overrides)
 
 
-def validate_file(path: str | Path, overrides: Sequence[str] = ()) -> list[MissionError]:
-    """Every error in a mission file ([] when valid); never raises for a bad file."""
+def validate_file(path: str | Path, overrides: Sequence[str] = (), check_world: bool = True) -> list[MissionError]:
+    """Every error in a mission file ([] when valid), and in the world it names; never raises for a bad file.
+
+    The world is looked up as the simulator would (executive.mission.worlds), relative to the file's folder.
+    """
     try:
-        load_mission(path, overrides)
+        outcome = _check(read_mission_file(path), str(path), overrides)
     except MissionErrors as errors:
         return errors.errors
-    return []
+    errors = list(outcome.errors)
+    if check_world and outcome.world is not None and len(errors) <= MAX_ERRORS:
+        from executive.mission.worlds import world_errors
+
+        name, pos = outcome.world
+        errors += world_errors(name, pos, Path(path).parent)
+    if not errors and outcome.mission is None:  # defensive, as in load_mission_text
+        errors = [MissionError(str(path), 1, 1, "the mission could not be loaded")]
+    return MissionErrors(errors).errors

@@ -48,7 +48,11 @@ class NodeSpec:
 
 @dataclass(frozen=True)
 class Mission:
-    """A loaded mission: header, final parameter values (after --set), the tree."""
+    """A loaded mission: header, final parameter values (after --set), the tree.
+
+    `world` is as written in the header; executive.mission.worlds.mission_world resolves it the way the
+    simulator loads it. world_line and world_column say where it is written (0 when there is none).
+    """
 
     name: str
     description: str
@@ -57,3 +61,5 @@ class Mission:
     tree: NodeSpec
     file: str
     subtrees: tuple[str, ...] = field(default=())
+    world_line: int = 0
+    world_column: int = 0

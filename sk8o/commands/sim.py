@@ -94,6 +94,12 @@ def _fresh_recording_path(mission: str, world: str | None) -> Path:
     raise OSError(f"no free recording name for {stem} in runs/")
 
 
+def _discard_unused(record: Path | None) -> None:
+    """A run that never started leaves no empty recording behind (the name was claimed up front)."""
+    if record is not None and record.exists() and record.stat().st_size == 0:
+        record.unlink()
+
+
 def run(args: argparse.Namespace) -> int:
     from executive.mission import MissionErrors
     from sim.scenario import ScenarioConfig, run_scenario
@@ -116,12 +122,17 @@ def run(args: argparse.Namespace) -> int:
     try:
         summary, _ = run_scenario(cfg, status=None if args.quiet or args.json else line.update)
     except MissionErrors as exc:
+        _discard_unused(record)
         for e in exc.errors:
             print(e, file=sys.stderr)
         return 2
     except WorldError as exc:
+        _discard_unused(record)
         print(f"sk8o sim: {exc}", file=sys.stderr)
         return 2
+    except BaseException:
+        _discard_unused(record)
+        raise
     line.done()
     if record is not None:
         summary.picture = _picture(record)

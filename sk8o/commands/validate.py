@@ -1,4 +1,4 @@
-"""`sk8o validate FILE...`: check mission files before anything runs; every error of every file."""
+"""`sk8o validate FILE...`: check mission files, and the worlds they name, before anything runs; every error."""
 
 from __future__ import annotations
 
@@ -7,15 +7,20 @@ import sys
 from pathlib import Path
 
 from executive.mission import validate_file
+from executive.mission.limits import MAX_FILE_BYTES, MAX_TREE_NODES, kib
 
 __all__ = ["register", "run"]
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "validate", help="check mission files",
+        "validate", help="check mission files and the worlds they name",
         description="Check mission files: YAML syntax, skills and their parameters, units, ranges, "
-                    "$references and subtrees. Prints every error as file:line:column and exits 1 if any.")
+                    "$references and subtrees, and the world each one names (a shipped world such as 'lab', "
+                    "or a world file, read relative to the mission file's folder). A file past the limits "
+                    f"(at most {kib(MAX_FILE_BYTES)}, {MAX_TREE_NODES} nodes after subtree expansion; see the "
+                    "Limits section of docs/mission-language.md) is refused with one error. Prints every "
+                    "error as file:line:column and exits 1 if any.")
     parser.add_argument("files", nargs="+", metavar="FILE", help="mission YAML files (a folder: its *.yaml)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a mission parameter, e.g. --set goal.x=4.0 (repeatable)")
