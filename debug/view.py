@@ -10,6 +10,7 @@ A recording plays with play / pause / seek / speed from the Foxglove app's playb
 from __future__ import annotations
 
 import bisect
+import json
 import logging
 import threading
 import time
@@ -37,7 +38,6 @@ from debug.treewalk import walk_snapshot
 
 log = logging.getLogger("sk8o.view")
 
-CARROT_LOOKAHEAD_M = 0.5  # the thesis' carrot circle; the viewer's estimate of the follower's carrot
 # Foxglove topics the view derives from bus topics (the bus topics also pass through unchanged).
 POSE_TOPIC = "/slam/pose_in_map"
 TRUTH_TOPIC = "/sim/truth_in_map"
@@ -83,6 +83,8 @@ class FoxgloveBridge:
         self._schemas: dict[str, foxglove.Schema] = {}
         self._path: np.ndarray | None = None
         self._goal: tuple[float, float] | None = None
+        self._carrot_seen: tuple[float, float] | None = None  # the follower's last carrot
+        self._carrot_xy: tuple[float, float] | None = None  # shown: while follow_carrot runs
         self._node_status: dict[int, str] = {}
         self.errors = 0
         self.logged: dict[str, int] = {}
@@ -91,6 +93,7 @@ class FoxgloveBridge:
         """Forget derived state (path, goal, node statuses): playback jumped in time."""
         self._path = None
         self._goal = None
+        self._carrot_seen = self._carrot_xy = None
         self._node_status.clear()
 
     def _proto_channel(self, topic: str, message_type: type[Message]) -> foxglove.Channel:
@@ -161,7 +164,6 @@ class FoxgloveBridge:
         cam.translation.x, cam.translation.y, cam.translation.z = tr.x, tr.y, tr.z
         cam.rotation.x, cam.rotation.y, cam.rotation.z, cam.rotation.w = q.x, q.y, q.z, q.w or 1.0
         self._log(TF_TOPIC, FrameTransforms, tfs.SerializeToString(), log_time_ns)
-        self._markers(np.array([r.x_m, r.y_m]), stamp, log_time_ns)
 
     def _truth(self, msg: m.SimTruth, log_time_ns: int) -> None:
         r = msg.robot_map
@@ -173,14 +175,14 @@ class FoxgloveBridge:
         if msg.ok and len(msg.points):
             self._path = np.array([(p.x, p.y) for p in msg.points], dtype=float)
         self._goal = (msg.goal.x, msg.goal.y)
-        self._markers(None, msg.timestamp.ToNanoseconds(), log_time_ns)
+        self._markers(msg.timestamp.ToNanoseconds(), log_time_ns)
 
     def _status(self, msg: m.MissionStatus, log_time_ns: int) -> None:
         if msg.HasField("goal") and self._goal is None:
             self._goal = (msg.goal.x, msg.goal.y)
 
-    def _markers(self, robot_xy: np.ndarray | None, stamp_ns: int, log_time_ns: int) -> None:
-        """Path line, goal sphere and (with a pose) the carrot on the look-ahead circle."""
+    def _markers(self, stamp_ns: int, log_time_ns: int) -> None:
+        """Path line, goal sphere and the carrot the follower is steering at (from the tree)."""
         if self._path is None and self._goal is None:
             return
         scene = SceneUpdate()
@@ -197,7 +199,7 @@ class FoxgloveBridge:
             s.pose.position.x, s.pose.position.y, s.pose.position.z = self._goal[0], self._goal[1], 0.1
             s.pose.orientation.w = 1.0
             s.size.x = s.size.y = s.size.z = 0.2
-        carrot = self._carrot(robot_xy) if robot_xy is not None else None
+        carrot = self._carrot_xy
         if carrot is not None:
             e = scene.entities.add(id="carrot", frame_id="map")
             e.timestamp.FromNanoseconds(stamp_ns)
@@ -207,20 +209,23 @@ class FoxgloveBridge:
             s.size.x = s.size.y = s.size.z = 0.12
         self._log(MARKERS_TOPIC, SceneUpdate, scene.SerializeToString(), log_time_ns)
 
-    def _carrot(self, robot_xy: np.ndarray) -> np.ndarray | None:
-        from skills.control.path import PathError, Polyline
-
-        if self._path is None or len(self._path) < 2:
-            return None
-        try:
-            poly = Polyline(self._path)
-        except PathError:
-            return None
-        s_m = poly.project(robot_xy).s_m
-        hit = poly.exit_point(robot_xy, CARROT_LOOKAHEAD_M, s_m)
-        return poly.end if hit is None else hit[1]
+    def _follow_carrot(self, msg: m.TreeSnapshot, log_time_ns: int) -> None:
+        """The carrot `follow_carrot` wrote this tick (blackboard `carrot`), shown while it runs."""
+        for change in msg.blackboard_changes:
+            if change.key == "carrot":
+                try:
+                    x, y = json.loads(change.value)
+                    self._carrot_seen = (float(x), float(y))
+                except (ValueError, TypeError):
+                    self._carrot_seen = None
+        following = any(n.kind == "follow_carrot" and n.status == "RUNNING" for n in msg.nodes)
+        carrot = self._carrot_seen if following else None
+        if carrot != self._carrot_xy:
+            self._carrot_xy = carrot
+            self._markers(msg.timestamp.ToNanoseconds(), log_time_ns)
 
     def _tree(self, msg: m.TreeSnapshot, log_time_ns: int) -> None:
+        self._follow_carrot(msg, log_time_ns)
         self._json_channel(TREE_TEXT_TOPIC, TREE_TEXT_SCHEMA).log(tree_text(msg), log_time=log_time_ns)
         self.logged[TREE_TEXT_TOPIC] = self.logged.get(TREE_TEXT_TOPIC, 0) + 1
         for n in msg.nodes:
@@ -259,10 +264,10 @@ _CONVERTERS: dict[str, Callable[[FoxgloveBridge, Message, int], None]] = {
     "camera/rgbd": FoxgloveBridge._camera,
 }
 _DERIVED: dict[str, tuple[tuple[str, type[Message]], ...]] = {
-    "slam/pose": ((POSE_TOPIC, PoseInFrame), (TF_TOPIC, FrameTransforms), (MARKERS_TOPIC, SceneUpdate)),
+    "slam/pose": ((POSE_TOPIC, PoseInFrame), (TF_TOPIC, FrameTransforms)),
     "sim/truth": ((TRUTH_TOPIC, PoseInFrame),),
     "plan/path": ((MARKERS_TOPIC, SceneUpdate),),
-    "executive/tree": ((LOG_TOPIC, Log),),
+    "executive/tree": ((LOG_TOPIC, Log), (MARKERS_TOPIC, SceneUpdate)),
     "camera/rgbd": ((COLOUR_TOPIC, RawImage), (DEPTH_TOPIC, RawImage)),
 }
 

@@ -16,8 +16,9 @@ SUBPROTOCOLS = ["foxglove.websocket.v1", "foxglove.sdk.v1"]
 MESSAGE_DATA = 0x01
 
 
-async def _collect(url: str, topics: list[str], timeout_s: float) -> tuple[dict[str, dict], dict[str, list[bytes]]]:
-    """Channels advertised by topic, and payloads received per subscribed topic (one message each at least)."""
+async def _collect(url: str, topics: list[str], timeout_s: float, enough=None) -> tuple[dict[str, dict], dict[str, list[bytes]]]:
+    """Channels advertised by topic, and payloads received per subscribed topic: one message each at
+    least, or until ``enough(received)`` says so."""
     channels: dict[str, dict] = {}
     received: dict[str, list[bytes]] = {t: [] for t in topics}
     by_sub: dict[int, str] = {}
@@ -38,12 +39,12 @@ async def _collect(url: str, topics: list[str], timeout_s: float) -> tuple[dict[
                 elif frame[0] == MESSAGE_DATA:
                     sub_id, _log_time = struct.unpack_from("<IQ", frame, 1)
                     received[by_sub[sub_id]].append(bytes(frame[13:]))
-                    if all(received.values()):
+                    if (enough(received) if enough is not None else all(received.values())):
                         return
 
         await asyncio.wait_for(run(), timeout_s)
     return channels, received
 
 
-def collect(url: str, topics: list[str], timeout_s: float = 20.0):
-    return asyncio.run(_collect(url, topics, timeout_s))
+def collect(url: str, topics: list[str], timeout_s: float = 20.0, enough=None):
+    return asyncio.run(_collect(url, topics, timeout_s, enough))

@@ -136,3 +136,28 @@ def test_player_plays_pauses_and_seeks_on_recorded_time(mission_recording):
     finally:
         player.stop()
         runner.join(5.0)
+
+
+def test_the_carrot_marker_is_the_one_the_follower_steered_at(mission_recording):
+    """Not a recomputation on a fixed look-ahead: the blackboard `carrot` of the tick, while it drives."""
+    from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
+
+    from debug.scan import scan
+    from debug.view import MARKERS_TOPIC
+
+    def carrots_in(got) -> set:
+        return {(round(s.pose.position.x, 3), round(s.pose.position.y, 3))
+                for data in got[MARKERS_TOPIC] for e in SceneUpdate.FromString(data).entities
+                if e.id == "carrot" for s in e.spheres}
+
+    view = FoxgloveView(mission_recording, port=0, rate=50.0)
+    try:
+        _, got = collect(f"ws://127.0.0.1:{view.port}", [MARKERS_TOPIC], timeout_s=60.0,
+                         enough=lambda got: len(carrots_in(got)) >= 3)
+    finally:
+        view.close()
+    carrots = carrots_in(got)
+    written = {tuple(json.loads(c.value)) for r in scan(mission_recording, ("executive/tree",)).messages
+               for c in r.decode().blackboard_changes if c.key == "carrot"}
+    assert carrots, "no carrot was shown"
+    assert carrots <= {(round(x, 3), round(y, 3)) for x, y in written}
