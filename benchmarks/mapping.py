@@ -12,14 +12,15 @@ import time
 
 import numpy as np
 
-from bus.camera import D455_640x480
-from bus.geometry import R_BODY_OPTICAL, invert_transform, make_transform, rotation_from_ypr
-from bus.gridmap import classify, OCCUPIED
+from common.camera import D455_640x480
+from common.geometry import R_BODY_OPTICAL, invert_transform, make_transform, rotation_from_ypr
+from common.gridmap import classify, OCCUPIED
 from perception.depth_filter import remove_speckles
-from perception.mapping import Mapper, MapperConfig, inflate_block, inflate_radius
+from perception.mapping import Mapper, MapperConfig
 from perception.mapping.raycast import cast_free_reference
 from sim.render import Renderer
 from sim.world import load_world
+from skills.planning.costmap import CostmapConfig, build_costmap
 
 REPEATS = 30
 SUBSET_PIXELS = 20_000
@@ -123,12 +124,14 @@ def main() -> None:
     mapper = Mapper(MapperConfig())
     for frame, T in frames:
         mapper.integrate(frame, T)
-    occupied = classify(mapper.log_odds()) == OCCUPIED
-    occupied = occupied[:200, :200]
-    block_ms = time_call(lambda: inflate_block(occupied))
-    radius_ms = time_call(lambda: inflate_radius(occupied, 0.1))
-    print(f"\nInflation on 200x200 ({int(occupied.sum())} occupied cells): block 5x5 {block_ms:.3f} ms, "
-          f"radius 0.21 m {radius_ms:.3f} ms")
+    # The inflation the robot drives by is the planner's costmap (skills/planning/costmap.py).
+    log_odds, geometry = mapper.log_odds()[:200, :200], mapper.geometry
+    geometry = type(geometry)(geometry.cell_size_m, 200, 200, geometry.origin_x_m, geometry.origin_y_m)
+    occupied = classify(log_odds) == OCCUPIED
+    block_ms = time_call(lambda: build_costmap(log_odds, geometry, CostmapConfig(inflation_cells=2)))
+    radius_ms = time_call(lambda: build_costmap(log_odds, geometry, CostmapConfig()))
+    print(f"\nCostmap (inflation + inferred walls + shadows) on 200x200 ({int(occupied.sum())} occupied cells): "
+          f"block 5x5 {block_ms:.3f} ms, footprint radius {radius_ms:.3f} ms")
     print(f"mapping stride1 {results[1]['total_ms']:.1f} ms (goal <= 8) | stride2 {results[2]['total_ms']:.1f} ms "
           f"(goal <= 3) | inflation {max(block_ms, radius_ms):.2f} ms (goal <= 1) | {ratio:.0f}x python loop")
 

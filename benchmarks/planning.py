@@ -15,7 +15,7 @@ from collections import deque
 
 import numpy as np
 
-from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from skills.planning import inflate, plan_astar, plan_bfs, plan_path
 
 GOAL_BFS_MS = {200: 3.0, 1000: 100.0}

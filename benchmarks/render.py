@@ -16,7 +16,7 @@ import time
 import cv2
 import numpy as np
 
-from bus.camera import D455_640x480
+from common.camera import D455_640x480
 from sim.dynamics import Sk8oDynamics
 from sim.node import SimCore
 from sim.profiles import l_4m_3m

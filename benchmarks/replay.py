@@ -16,7 +16,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from bus.recording import read_messages  # noqa: E402
+from common.recording import read_messages  # noqa: E402
 from debug.inspect import TIMELINE_TOPICS, inspect_recording, tree_at  # noqa: E402
 from debug.rerun import rerun_recording  # noqa: E402
 from debug.synthetic import Interval, ScriptedScenario, record_scripted_mission  # noqa: E402

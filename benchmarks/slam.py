@@ -21,7 +21,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from bus.camera import D455_640x480
+from common.camera import D455_640x480
 from sk8o.commands.slam_eval import evaluate, sim_frames
 
 PROFILES = ("straight_5m", "l_4m_3m", "circle_2m", "spin_30dps")

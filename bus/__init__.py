@@ -1,8 +1,12 @@
-"""Zenoh runtime of sk8o: configuration, clocks, typed publish/subscribe, nodes, recording, replay."""
+"""Zenoh transport of sk8o: configuration, typed publish/subscribe, nodes, recorder, replay.
 
-from bus.clock import Clock, ReplayClock, SimClock, WallClock
+Clocks and Received live in `common` (Zenoh-free); they are re-exported here for the nodes' convenience.
+"""
+
+from common.clock import Clock, ReplayClock, SimClock, WallClock
+from common.received import Received
 from bus.config import BusConfig, free_tcp_endpoint
-from bus.node import Bus, LatestReader, Node, Publisher, Received
+from bus.node import Bus, LatestReader, Node, Publisher
 
 __all__ = ["Bus", "BusConfig", "Clock", "LatestReader", "Node", "Publisher", "Received", "ReplayClock",
            "SimClock", "WallClock", "free_tcp_endpoint"]

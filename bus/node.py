@@ -18,9 +18,10 @@ from __future__ import annotations
 
 import logging
 import signal
+import statistics
 import threading
 import time
-from collections import defaultdict
+from collections import defaultdict, deque
 from dataclasses import dataclass, field
 from typing import Callable, Generic, TypeVar
 
@@ -28,7 +29,8 @@ import zenoh
 from foxglove_schemas_protobuf.Log_pb2 import Log
 from google.protobuf.message import DecodeError, Message
 
-from bus.clock import FUTURE_STAMP_TOLERANCE_S, Clock, WallClock, nanoseconds
+from common.clock import FUTURE_STAMP_TOLERANCE_S, Clock, WallClock, nanoseconds
+from common.received import Received
 from bus.config import BusConfig
 from bus.envelope import BadEnvelopeError, Envelope
 from bus.envelope import pack as pack_envelope
@@ -46,26 +48,6 @@ LIVELINESS_PREFIX = "@alive"
 # every data timestamp from that machine is off by as much.
 SKEW_WARN_S = 0.25
 DIAGNOSTICS_PERIOD_S = 1.0
-
-
-@dataclass(slots=True)
-class Received(Generic[M]):
-    """A decoded message with its envelope and the receiver's clock at receipt.
-
-    ``received_ns`` defaults to the stamp: a lockstep simulation or a rerun hands messages over on
-    the clock they were stamped with.
-    """
-
-    topic: str
-    msg: M
-    stamp_ns: int
-    seq: int
-    sender: str
-    received_ns: int | None = None
-
-    def __post_init__(self) -> None:
-        if self.received_ns is None:
-            self.received_ns = self.stamp_ns
 
 
 @dataclass
@@ -88,16 +70,24 @@ class TopicStats:
 
 @dataclass
 class SenderSkew:
-    """Smoothed (sender stamp - own clock at receipt) for one sender; includes the transport delay."""
+    """(sender stamp - own clock at receipt) for one sender, the median of its last messages.
 
-    skew_s: float = 0.0
+    Includes the transport delay. A median shrugs off a few delayed, replayed or forged messages
+    (one stamped 30 s ahead must not make a good clock look skewed) and follows a real skew within
+    a dozen messages.
+    """
+
+    recent: deque = field(default_factory=lambda: deque(maxlen=25))
     samples: int = 0
     warned: bool = False
 
     def add(self, skew_s: float) -> None:
         self.samples += 1
-        # An exponential average settles in ~10 messages and shrugs off one delayed message.
-        self.skew_s = skew_s if self.samples == 1 else 0.9 * self.skew_s + 0.1 * skew_s
+        self.recent.append(skew_s)
+
+    @property
+    def skew_s(self) -> float:
+        return float(statistics.median(self.recent)) if self.recent else 0.0
 
 
 class BusOpenError(RuntimeError):
@@ -227,9 +217,11 @@ class LatestReader(Generic[M]):
 class Node:
     """Base of every sk8o process: session, clock, pub/sub, liveliness, timers, clean shutdown."""
 
-    def __init__(self, name: str, bus: Bus | None = None, clock: Clock | None = None) -> None:
+    def __init__(self, name: str, bus: Bus | None = None, clock: Clock | None = None,
+                 owns_bus: bool | None = None) -> None:
+        """``owns_bus``: close the bus with the node (default: when the node opened it itself)."""
         self.name = name
-        self._owns_bus = bus is None
+        self._owns_bus = bus is None if owns_bus is None else owns_bus
         self.bus = bus or Bus()
         self.clock = clock or WallClock()
         self._stats: dict[str, TopicStats] = defaultdict(TopicStats)
@@ -399,7 +391,7 @@ class Node:
                 d.warnings.append(text)
                 if not sk.warned:
                     sk.warned = True
-                    self._log_warning(text)
+                    self.log_warning(text)
         return d
 
     def overruns(self) -> int:
@@ -415,7 +407,7 @@ class Node:
             self._diagnostics_started = True
             self.every(period_s, self.publish_diagnostics, name="diagnostics")
 
-    def _log_warning(self, text: str) -> None:
+    def log_warning(self, text: str) -> None:
         """A warning in this process's log and on the bus's `log` topic."""
         log.warning("%s: %s", self.name, text)
         line = Log(level=Log.WARNING, message=text, name=self.name)

@@ -19,7 +19,7 @@ import zenoh
 
 from bus.envelope import BadEnvelopeError, Envelope
 from bus.node import Node, expected_encoding
-from bus.recording import McapRecordingWriter
+from common.recording import McapRecordingWriter
 from bus_schemas.registry import TOPICS, split_key
 
 log = logging.getLogger("sk8o.recorder")

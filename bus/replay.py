@@ -17,9 +17,9 @@ from pathlib import Path
 from typing import Sequence
 
 
-from bus.clock import ReplayClock
+from common.clock import ReplayClock
 from bus.node import Node, Publisher
-from bus.recording import RecordedMessage, RecordingError, read_messages
+from common.recording import RecordedMessage, RecordingError, read_messages
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import TOPICS, Topic
 

@@ -97,7 +97,7 @@ class RgbdFrame(_message.Message):
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., frame_id: _Optional[str] = ..., intrinsics: _Optional[_Union[CameraIntrinsics, _Mapping]] = ..., colour_rgb8: _Optional[bytes] = ..., depth_u16: _Optional[bytes] = ..., depth_scale_m: _Optional[float] = ..., frame_index: _Optional[int] = ..., source: _Optional[str] = ...) -> None: ...
 
 class SlamPose(_message.Message):
-    __slots__ = ("timestamp", "frame_id", "t_map_camera", "robot", "yaw_rad", "pitch_rad", "roll_rad", "yaw_rate_rps", "pitch_rate_rps", "roll_rate_rps", "source")
+    __slots__ = ("timestamp", "frame_id", "t_map_camera", "robot", "yaw_rad", "pitch_rad", "roll_rad", "yaw_rate_rps", "pitch_rate_rps", "roll_rate_rps", "source", "map_id")
     TIMESTAMP_FIELD_NUMBER: _ClassVar[int]
     FRAME_ID_FIELD_NUMBER: _ClassVar[int]
     T_MAP_CAMERA_FIELD_NUMBER: _ClassVar[int]
@@ -109,6 +109,7 @@ class SlamPose(_message.Message):
     PITCH_RATE_RPS_FIELD_NUMBER: _ClassVar[int]
     ROLL_RATE_RPS_FIELD_NUMBER: _ClassVar[int]
     SOURCE_FIELD_NUMBER: _ClassVar[int]
+    MAP_ID_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     frame_id: str
     t_map_camera: Transform
@@ -120,7 +121,8 @@ class SlamPose(_message.Message):
     pitch_rate_rps: float
     roll_rate_rps: float
     source: str
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., frame_id: _Optional[str] = ..., t_map_camera: _Optional[_Union[Transform, _Mapping]] = ..., robot: _Optional[_Union[Pose2D, _Mapping]] = ..., yaw_rad: _Optional[float] = ..., pitch_rad: _Optional[float] = ..., roll_rad: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., pitch_rate_rps: _Optional[float] = ..., roll_rate_rps: _Optional[float] = ..., source: _Optional[str] = ...) -> None: ...
+    map_id: str
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., frame_id: _Optional[str] = ..., t_map_camera: _Optional[_Union[Transform, _Mapping]] = ..., robot: _Optional[_Union[Pose2D, _Mapping]] = ..., yaw_rad: _Optional[float] = ..., pitch_rad: _Optional[float] = ..., roll_rad: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., pitch_rate_rps: _Optional[float] = ..., roll_rate_rps: _Optional[float] = ..., source: _Optional[str] = ..., map_id: _Optional[str] = ...) -> None: ...
 
 class TrackingStatus(_message.Message):
     __slots__ = ("timestamp", "state", "inliers", "matches", "reason", "backend", "keyframes", "loop_closures", "relocalisations")

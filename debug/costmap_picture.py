@@ -15,7 +15,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from bus.gridmap import FREE, OCCUPIED, msg_to_grid
+from common.gridmap import FREE, OCCUPIED, msg_to_grid
 from debug.scan import scan
 from skills.control.free_space import free_ahead
 from skills.control.path import Polyline

@@ -15,7 +15,7 @@ import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from bus.recording import RecordedMessage, RecordingError
+from common.recording import RecordedMessage, RecordingError
 from bus_schemas import sk8o_msgs_pb2 as m
 from debug.diagnostics import summary as diagnostics_summary
 from debug.diagnostics import table as diagnostics_table
@@ -57,6 +57,7 @@ class Inspection:
     contacts: int = 0  # contact onsets with obstacles
     first_contact: str = ""  # the first one, described
     diagnostics: list[dict] = field(default_factory=list)  # each node's last report (debug.diagnostics)
+    malformed: int = 0  # decoded topics' messages whose bytes do not parse: skipped
 
     def to_json(self) -> dict:
         return asdict(self)
@@ -85,10 +86,15 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
     ticks = 0
     reports: dict[str, m.NodeDiagnostics] = {}
     last_verdict = ""
+    malformed = 0
     for r in rec.messages:
         t_s = rec.rel_s(r.log_time_ns)
+        msg = r.try_decode()
+        if msg is None:  # garbled or forged bytes on a topic: skipped and counted, the rest still counts
+            malformed += 1
+            continue
         if r.topic == "executive/tree":
-            snap = r.decode()
+            snap = msg
             ticks += 1
             mission = mission or snap.mission
             for n in snap.nodes:
@@ -101,7 +107,7 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
                     events.append(Event(t_s, "node", text + (f" ({n.feedback})" if n.feedback else ""),
                                         snap.tick))
         elif r.topic == "executive/status":
-            st = r.decode()
+            st = msg
             mission = st.mission or mission
             result, reason = _state_name(m.MissionStatus.State, st.state), st.reason
             if st.state != last_state:
@@ -112,24 +118,24 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
                 verdict = "applied" if st.command_accepted else "not applied"
                 events.append(Event(t_s, "operator", f"command {verdict}: {st.command_reply}", st.tick))
         elif r.topic == "slam/tracking":
-            tr = r.decode()
+            tr = msg
             if tr.state != last_tracking:
                 name = _state_name(m.TrackingStatus.State, tr.state).lower()
                 events.append(Event(t_s, "tracking", f"tracking {name}" + (f": {tr.reason}" if tr.reason else "")
                                     + f" ({tr.inliers} inliers)"))
                 last_tracking = tr.state
         elif r.topic == "plan/path":
-            p = r.decode()
+            p = msg
             what = f"{p.length_m:.2f} m via {p.search_pass or '?'} ({p.planner})" if p.ok else f"failed: {p.reason}"
             events.append(Event(t_s, "replan", f"plan {p.plan_id} [{p.trigger or 'unknown'}]: {what}"))
         elif r.topic == "perception/control":
-            c = r.decode()
+            c = msg
             action = _state_name(m.PerceptionControl.Action, c.action)
             label = {"PAUSE_MAPPING": "mapping paused", "RESUME_MAPPING": "mapping resumed",
                      "INIT_FLOOR": "floor fit requested", "RESET_MAP": "map reset"}.get(action, action)
             events.append(Event(t_s, "mapping", f"{label}: {c.reason}" if c.reason else label))
         elif r.topic == "cmd/motors":
-            mc = r.decode()
+            mc = msg
             if mc.mode != last_mode:
                 if mc.mode in (m.MotorCommand.WATCHDOG, m.MotorCommand.ESTOP) or last_mode in (
                         m.MotorCommand.WATCHDOG, m.MotorCommand.ESTOP):
@@ -138,24 +144,24 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
                     events.append(Event(t_s, kind, f"motors {mode.lower()}" + (f": {mc.reason}" if mc.reason else "")))
                 last_mode = mc.mode
         elif r.topic in ("cmd/estop", "cmd/estop/clear"):
-            e = r.decode()
+            e = msg
             what = "e-stop engaged" if e.engaged else (
                 "e-stop cleared" if r.topic == "cmd/estop/clear" else "e-stop release on cmd/estop (ignored)")
             events.append(Event(t_s, "estop", what + (f" by {e.source}" if e.source else "")
                                 + (f": {e.reason}" if e.reason else "")))
         elif r.topic == "executive/command":
-            c = r.decode()
+            c = msg
             action = _state_name(m.OperatorCommand.Action, c.action).lower()
             goal = f" ({c.goal.x:g}, {c.goal.y:g})" if c.action == m.OperatorCommand.SET_GOAL else ""
             events.append(Event(t_s, "operator", f"{action}{goal} from {c.sender or 'operator'}"
                                 + (f": {c.reason}" if c.reason else "")))
         elif r.topic == "diagnostics":
-            d = r.decode()
+            d = msg
             reports[d.node] = d
             for w in d.warnings:
                 events.append(Event(t_s, "diagnostics", f"{d.node}: {w}"))
         elif r.topic == "sim/truth":
-            truth = r.decode()
+            truth = msg
             simulated = True
             if truth.in_collision and not in_contact:
                 contacts += 1
@@ -170,7 +176,7 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
     meta = rec.sk8o_metadata
     return Inspection(str(rec.path), rec.duration_s, topics, mission, meta.get("mission", ""),
                       result or "UNKNOWN", reason, ticks, events, simulated, contacts, first_contact,
-                      [diagnostics_summary(d) for _, d in sorted(reports.items())])
+                      [diagnostics_summary(d) for _, d in sorted(reports.items())], malformed)
 
 
 def _contact_text(truth: m.SimTruth) -> str:
@@ -277,6 +283,8 @@ def format_inspection(ins: Inspection) -> str:
              f"duration   {ins.duration_s:.2f} s, {ins.ticks} ticks",
              f"mission    {ins.mission or '?'}" + (f" ({ins.mission_file})" if ins.mission_file else ""),
              f"result     {ins.result}" + (f": {ins.reason}" if ins.reason else "")]
+    if ins.malformed:
+        lines.append(f"malformed  {ins.malformed} message{'s' if ins.malformed != 1 else ''} that do not parse, skipped")
     if ins.simulated:
         plural = "s" if ins.contacts > 1 else ""
         lines.append("contact    " + (f"{ins.contacts} onset{plural}, first: {ins.first_contact}" if ins.contacts

@@ -14,7 +14,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from bus.gridmap import FREE, OCCUPIED, GridGeometry, classify, msg_to_grid
+from common.gridmap import FREE, OCCUPIED, GridGeometry, classify, msg_to_grid
 from bus_schemas import sk8o_msgs_pb2 as m
 from debug.scan import ScannedRecording, scan
 

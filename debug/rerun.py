@@ -16,8 +16,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Sequence
 
-from bus.node import Received
-from bus.recording import RecordedMessage, RecordingError
+from common.received import Received
+from common.recording import RecordedMessage, RecordingError
 from bus_schemas import sk8o_msgs_pb2 as m
 from debug.scan import scan
 from executive.inputs import INPUT_TOPICS, InputCollector

@@ -18,7 +18,7 @@ from typing import Iterable, Iterator
 
 import zstandard
 
-from bus.recording import RecordedMessage, RecordingError
+from common.recording import RecordedMessage, RecordingError
 
 
 @dataclass

@@ -30,7 +30,7 @@ from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from google.protobuf.message import DecodeError, Message
 from mcap_protobuf.schema import build_file_descriptor_set
 
-from bus.recording import RecordedMessage
+from common.recording import RecordedMessage
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import TOPICS
 from debug.scan import scan
@@ -241,7 +241,7 @@ class FoxgloveBridge:
             self._log(LOG_TOPIC, Log, line.SerializeToString(), log_time_ns)
 
     def _camera(self, msg: m.RgbdFrame, log_time_ns: int) -> None:
-        from bus.camera import BadFrameError, frame_from_msg
+        from common.camera import BadFrameError, frame_from_msg
 
         try:
             frame = frame_from_msg(msg)

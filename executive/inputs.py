@@ -1,12 +1,16 @@
-"""Collecting the executive's inputs into one snapshot per tick (see skills.inputs.InputSnapshot)."""
+"""Collecting the executive's inputs into one snapshot per tick (see skills.inputs.InputSnapshot).
+
+Zenoh-free: the executive node's subscriptions (`executive.node.BusInputs`), a lockstep simulation
+or a rerun offer the messages.
+"""
 
 from __future__ import annotations
 
 import threading
-from typing import Callable, Iterable
+from typing import Callable
 
-from bus.gridmap import BadGridError, msg_to_grid
-from bus.node import Node, Received
+from common.gridmap import BadGridError, msg_to_grid
+from common.received import Received
 from skills.inputs import GridView, InputSnapshot
 
 LATEST_TOPICS = ("slam/pose", "slam/tracking", "map/grid", "perception/floor", "perception/status",
@@ -63,13 +67,3 @@ class InputCollector:
                 if self.on_refused is not None:
                     self.on_refused("map/grid", str(exc))
         return InputSnapshot(now_ns=now_ns, latest=latest, commands=commands, grid=self._grid)
-
-
-class BusInputs(InputCollector):
-    """An InputCollector fed by the node's subscriptions."""
-
-    def __init__(self, node: Node, topics: Iterable[str] = INPUT_TOPICS) -> None:
-        super().__init__()
-        self.on_refused = node.refuse
-        for t in topics:  # a grid from a sender that may not publish one is refused and counted
-            node.subscribe(t, self.offer, only_senders=True)

@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import logging
 import time
+from typing import Iterable
 
 from foxglove_schemas_protobuf.Log_pb2 import Log
 
 from bus import Bus, Clock, Node
 from bus_schemas import sk8o_msgs_pb2 as m
-from executive.inputs import BusInputs
+from executive.inputs import INPUT_TOPICS, InputCollector
 from executive.mission.model import Mission
 from executive.runtime import Executive, TickResult
 
@@ -21,6 +22,16 @@ log = logging.getLogger("sk8o.executive")
 
 _LOG_LEVELS = {"debug": Log.DEBUG, "info": Log.INFO, "warning": Log.WARNING, "error": Log.ERROR}
 STATUS_PERIOD_NS = 1_000_000_000
+
+
+class BusInputs(InputCollector):
+    """An InputCollector fed by the node's subscriptions."""
+
+    def __init__(self, node: Node, topics: Iterable[str] = INPUT_TOPICS) -> None:
+        super().__init__()
+        self.on_refused = node.refuse
+        for t in topics:  # a grid from a sender that may not publish one is refused and counted
+            node.subscribe(t, self.offer, only_senders=True)
 
 
 class ExecutivePublisher:
@@ -73,8 +84,8 @@ class ExecutiveNode(Node):
     """`sk8o node executive MISSION`: the mission tree ticked at ``rate_hz`` on the node clock."""
 
     def __init__(self, mission: Mission, bus: Bus | None = None, clock: Clock | None = None,
-                 rate_hz: float = 15.0) -> None:
-        super().__init__("executive", bus, clock)
+                 rate_hz: float = 15.0, owns_bus: bool | None = None) -> None:
+        super().__init__("executive", bus, clock, owns_bus)
         self.period_s = 1.0 / rate_hz
         self.executive = Executive(mission, control_period_s=self.period_s)
         self.inputs = BusInputs(self)

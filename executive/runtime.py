@@ -71,6 +71,7 @@ class Executive:
         self.state = S.RUNNING if autostart else S.IDLE
         self.reason = "started" if autostart else "waiting for start"
         self._last_status_key: tuple | None = None
+        self._map_id: str | None = None  # the map frame of the mission's first pose
         self.last_reply: CommandReply | None = None  # the verdict on the newest operator command
         self._replies = 0  # verdicts so far: each one is a status change, even when the state stays
 
@@ -123,6 +124,20 @@ class Executive:
         self.ctx.blackboard.set("goal_source", who)
         return True, f"goal set to ({x:.2f}, {y:.2f}) m"
 
+    def _check_map_frame(self, snapshot: InputSnapshot) -> None:
+        """A pose in another map frame than the mission's (SLAM restarted and re-aligned) makes the
+        goal, the path and the grid meaningless: the mission fails at once, the motors get zero."""
+        pose = snapshot.pose
+        if pose is None or not pose.map_id:
+            return
+        if self._map_id is None:
+            self._map_id = pose.map_id
+        elif pose.map_id != self._map_id and self.state in (S.RUNNING, S.PAUSED):
+            self.state = S.FAILED
+            self.reason = (f"the SLAM map frame changed ({self._map_id} -> {pose.map_id}: SLAM restarted); "
+                           "the goal and the map are in the old frame")
+            self._halt()
+
     def _halt(self) -> None:
         try:
             self.root.stop(Status.INVALID)
@@ -138,6 +153,7 @@ class Executive:
         ctx.current_skill = None
         replies = tuple(self._apply_command(c.msg) for c in snapshot.commands)
         ctx.observe_motion()
+        self._check_map_frame(snapshot)
         if self.state == S.RUNNING:
             try:
                 self.root.tick_once()

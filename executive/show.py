@@ -1,4 +1,5 @@
-"""Human views of a loaded mission: a unicode tree with parameters, Graphviz dot, PNG through `dot`."""
+"""Human views of a loaded mission: a unicode tree with parameters and blackboard ports, Graphviz dot,
+PNG through `dot`; and the Markdown table of every skill's ports that docs/mission-language.md embeds."""
 
 from __future__ import annotations
 
@@ -8,10 +9,14 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import skills.catalogue  # noqa: F401  (registers the skills and their ports)
 from executive.mission.kinds import KINDS
 from executive.mission.model import Mission, NodeSpec
+from skills.keys import KEYS
+from skills.spec import SKILLS
 
-__all__ = ["GraphvizMissing", "GraphvizFailed", "format_params", "render_tree", "to_dot", "write_png"]
+__all__ = ["GraphvizMissing", "GraphvizFailed", "PORTS_BEGIN_MARK", "PORTS_END_MARK", "format_params",
+           "ports_lines", "ports_markdown", "render_tree", "to_dot", "write_png"]
 
 _SYMBOLS = {
     "sequence": "→",
@@ -65,8 +70,22 @@ def _slot_names(node: NodeSpec) -> list[str]:
     return [""] * len(node.children)
 
 
+def ports_lines(mission: Mission) -> list[str]:
+    """One line per skill of the mission (tree order, each skill once): the blackboard keys it reads and
+    writes, from its spec. The tree lines above them stay as they were."""
+    names: list[str] = []
+    for node in mission.tree.walk():
+        if node.category == "skill" and node.kind in SKILLS and node.kind not in names:
+            names.append(node.kind)
+    if not names:
+        return []
+    width = max(len(name) for name in names)
+    return ["blackboard ports:"] + [f"  {name:<{width}}  {SKILLS[name].ports_text()}" for name in names]
+
+
 def render_tree(mission: Mission, show_lines: bool = False) -> str:
-    """The tree as indented unicode lines, each node with its parameters (and file line if asked)."""
+    """The tree as indented unicode lines, each node with its parameters (and file line if asked), then
+    each skill's blackboard ports."""
     lines = [f"mission {mission.name}" + (f" - {mission.description}" if mission.description else "")]
     if mission.parameters:
         lines.append("parameters: " + format_params(mission.parameters))
@@ -82,7 +101,37 @@ def render_tree(mission: Mission, show_lines: bool = False) -> str:
             visit(child, child_prefix, "└─ " if last else "├─ ", slots[index])
 
     visit(mission.tree, "", "", "")
+    lines += ports_lines(mission)
     return "\n".join(lines) + "\n"
+
+
+PORTS_BEGIN_MARK = "<!-- BEGIN GENERATED PORTS (executive.show.ports_markdown) -->"
+PORTS_END_MARK = "<!-- END GENERATED PORTS -->"
+
+
+def ports_markdown() -> str:
+    """The blackboard ports of every registered skill and the keys they name, as Markdown between markers.
+
+    docs/mission-language.md embeds it after the generated reference; tests/executive/test_skill_ports.py
+    keeps the two in step.
+    """
+    intro = ("Skills share state through the blackboard. Each skill declares the keys it reads and writes "
+             "(`reads=`, `writes=` in `register_skill`, key names from `skills/keys.py`); while it runs, "
+             "the blackboard refuses it any other key, so the mission fails with the skill's name and the "
+             "key. The operator's goal command writes `goal` and `goal_source` outside any skill.")
+    out = [PORTS_BEGIN_MARK, "", "### Blackboard ports", "", intro, "",
+           "| skill | reads | writes |", "|---|---|---|"]
+    for spec in SKILLS.values():
+        if spec.declares_ports:
+            reads = ", ".join(f"`{key}`" for key in spec.reads or ()) or "-"
+            writes = ", ".join(f"`{key}`" for key in spec.writes or ()) or "-"
+        else:
+            reads = writes = "not declared"
+        out.append(f"| `{spec.name}` | {reads} | {writes} |")
+    out += ["", "| key | value |", "|---|---|"]
+    out += [f"| `{key}` | {doc} |" for key, doc in KEYS.items()]
+    out += ["", PORTS_END_MARK]
+    return "\n".join(out) + "\n"
 
 
 def _dot_escape(text: str) -> str:

@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bus.camera import Intrinsics
-from bus.geometry import R_BODY_OPTICAL, make_transform, rodrigues_align, rot_z, ypr_from_rotation
+from common.camera import Intrinsics
+from common.geometry import R_BODY_OPTICAL, make_transform, rodrigues_align, rot_z, ypr_from_rotation
 
 # "Up" in optical coordinates when the camera is level: optical y points down.
 UP_OPTICAL = np.array([0.0, -1.0, 0.0])

@@ -12,8 +12,8 @@ from __future__ import annotations
 import math
 import numpy as np
 
-from bus.camera import RgbdFrame
-from bus.geometry import rot_z
+from common.camera import RgbdFrame
+from common.geometry import rot_z
 from perception.floor import FloorConfig, FloorNotFoundError, estimate_floor
 
 # A cheaper fit than the initialisation's (every 2nd pixel of 4, fewer hypotheses): it runs often.

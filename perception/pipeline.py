@@ -12,19 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bus.camera import RgbdFrame
-from bus.geometry import R_BODY_OPTICAL, fill_transform, ypr_from_rotation
+from common.camera import RgbdFrame
 from bus_schemas import sk8o_msgs_pb2 as m
+from perception.core import PerceptionConfig, PerceptionCore
 from perception.floor_anchor import FloorAnchor
-from perception.node import PerceptionConfig, PerceptionCore
-from perception.slam import RateEstimator, SlamCore, TrackingState
-
-_STATE = {
-    TrackingState.INITIALISING: m.TrackingStatus.INITIALISING,
-    TrackingState.OK: m.TrackingStatus.OK,
-    TrackingState.LOST: m.TrackingStatus.LOST,
-    TrackingState.RELOCALISED: m.TrackingStatus.RELOCALISED,
-}
+from perception.slam import RateEstimator, SlamCore
+from perception.slam.messages import pose_message, slam_tracking_message, tracking_message
 
 POSE_SOURCES = ("slam", "truth")
 
@@ -35,20 +28,6 @@ class FrameOutputs:
     tracking: m.TrackingStatus
     tracking_changed: bool
     floor: m.FloorPlane | None
-
-
-def pose_message(T_map_camera: np.ndarray, stamp_ns: int, rates, source: str) -> m.SlamPose:
-    from bus.geometry import pose2d_from_camera
-
-    msg = m.SlamPose(frame_id="map", source=source)
-    msg.timestamp.FromNanoseconds(int(stamp_ns))
-    fill_transform(msg.t_map_camera, T_map_camera)
-    x, y, yaw = pose2d_from_camera(T_map_camera)
-    msg.robot.x_m, msg.robot.y_m, msg.robot.yaw_rad = x, y, yaw
-    _, pitch, roll = ypr_from_rotation(T_map_camera[:3, :3] @ R_BODY_OPTICAL.T)
-    msg.yaw_rad, msg.pitch_rad, msg.roll_rad = yaw, pitch, roll
-    msg.yaw_rate_rps, msg.pitch_rate_rps, msg.roll_rate_rps = rates.yaw_rate_rps, rates.pitch_rate_rps, rates.roll_rate_rps
-    return msg
 
 
 class PerceptionPipeline:
@@ -62,19 +41,18 @@ class PerceptionPipeline:
         self.truth_rates = RateEstimator()
         self.anchor = FloorAnchor() if pose_source == "slam" else None
         self.aligned = False
+        self.map_id = "lockstep"  # one SLAM session per run; a fixed name keeps runs byte-identical
         self._last_state: int | None = None
 
     def control(self, msg: m.PerceptionControl) -> None:
+        """A ``perception/control`` request: ``PerceptionCore.apply_control``, the one switch."""
         self.core.apply_control(msg)
 
     def process(self, frame: RgbdFrame, T_map_camera_truth: np.ndarray | None = None) -> FrameOutputs:
         stamp = frame.stamp_ns
         if self.slam is not None:
             out = self.slam.process(frame)
-            state = _STATE[out.state]
-            tracking = m.TrackingStatus(state=state, inliers=int(out.quality.inliers),
-                                        matches=int(out.quality.matches), reason=out.reason,
-                                        backend=self.slam.backend)
+            tracking = slam_tracking_message(out, self.slam.backend)
             T = out.T_map_camera if out.state.has_pose else None
             if T is not None and self.aligned:
                 T = self.anchor.correct(frame, T)
@@ -82,13 +60,12 @@ class PerceptionPipeline:
         else:
             if T_map_camera_truth is None:
                 raise ValueError("pose source 'truth' needs the true camera pose")
-            state = m.TrackingStatus.OK
-            tracking = m.TrackingStatus(state=state, backend="truth")
+            tracking = tracking_message(m.TrackingStatus.OK, stamp, "truth")
             T = T_map_camera_truth
             rates = self.truth_rates.update(stamp * 1e-9, T)
-        tracking.timestamp.FromNanoseconds(stamp)
+        state = tracking.state
         usable = T is not None and (self.aligned or self.slam is None)
-        pose = pose_message(T, stamp, rates, self.pose_source) if usable else None
+        pose = pose_message(T, stamp, rates, self.pose_source, self.map_id) if usable else None
         self.core.on_frame(frame, T if usable else None, stamp)
         floor = None
         if self.core.floor_changed:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from bus.camera import Intrinsics
+from common.camera import Intrinsics
 
 DEFAULT_BAND_MIN_M = 0.05
 DEFAULT_BAND_MAX_M = 1.0

@@ -9,12 +9,12 @@ from __future__ import annotations
 import threading
 
 from bus import Bus, Clock, Node
-from bus.camera import BadFrameError, frame_from_msg
-from bus.geometry import make_transform, rotation_from_quaternion
-from bus.node import Received
+from common.camera import BadFrameError, frame_from_msg
+from common.geometry import make_transform, rotation_from_quaternion
+from common.received import Received
 from perception.floor_anchor import FloorAnchor
-from perception.pipeline import _STATE, pose_message
 from perception.slam import SlamCore
+from perception.slam.messages import TRACKING_STATE, new_map_id, pose_message, slam_tracking_message
 from bus_schemas import sk8o_msgs_pb2 as m
 
 TRACKING_PERIOD_NS = 1_000_000_000
@@ -22,11 +22,12 @@ TRACKING_PERIOD_NS = 1_000_000_000
 
 class SlamNode(Node):
     def __init__(self, bus: Bus | None = None, clock: Clock | None = None, backend: str = "orb",
-                 config: dict | None = None) -> None:
-        super().__init__("slam", bus, clock)
+                 config: dict | None = None, owns_bus: bool | None = None) -> None:
+        super().__init__("slam", bus, clock, owns_bus)
         self.core = SlamCore(backend, config)
         self.anchor = FloorAnchor()
         self.aligned = False
+        self.map_id = ""
         self.bad_frames = 0
         self._frame: Received | None = None
         self._last_seq = 0
@@ -37,6 +38,7 @@ class SlamNode(Node):
         self.subscribe("perception/floor", self._on_floor)
         self._worker = threading.Thread(target=self._run, name="slam-track", daemon=True)
         self._worker.start()
+        self._threads.append(self._worker)  # joined by close(): a live worker at exit aborts the process
 
     def _on_frame(self, r: Received) -> None:
         self._frame = r  # newest only: tracking a stale frame helps nobody
@@ -48,6 +50,7 @@ class SlamNode(Node):
             q = f.r_floor_camera
             self.core.set_floor_alignment(make_transform(rotation_from_quaternion(q.x, q.y, q.z, q.w),
                                                          (0.0, 0.0, f.camera_height_m)))
+            self.map_id = new_map_id()  # this map's frame; a restarted SLAM has another
             self.aligned = True
 
     def _run(self) -> None:
@@ -73,24 +76,20 @@ class SlamNode(Node):
             return
         out = self.core.process(frame)
         stamp = frame.stamp_ns
-        state = _STATE[out.state]
+        state = TRACKING_STATE[out.state]
         published_pose = out.state.has_pose and self.aligned
         if published_pose:
             T = self.anchor.correct(frame, out.T_map_camera)
-            self.publish("slam/pose", pose_message(T, stamp, out.rates, "slam"), stamp)
+            self.publish("slam/pose", pose_message(T, stamp, out.rates, "slam", self.map_id), stamp)
         # Every frame yields a pose or a tracking status, so the arbiter and the bridge can tell a
         # SLAM that lost track (it keeps talking) from one that died (silence).
         if (not published_pose or state != self._last_state
                 or stamp - self._last_tracking_ns >= TRACKING_PERIOD_NS):
-            t = m.TrackingStatus(state=state, inliers=int(out.quality.inliers),
-                                 matches=int(out.quality.matches), reason=out.reason, backend=self.core.backend)
-            t.timestamp.FromNanoseconds(stamp)
-            self.publish("slam/tracking", t, stamp)
+            self.publish("slam/tracking", slam_tracking_message(out, self.core.backend), stamp)
             self._last_state, self._last_tracking_ns = state, stamp
 
 
 def run_slam_node(bus_config=None, backend: str = "orb", clock: Clock | None = None) -> int:
-    node = SlamNode(Bus(bus_config), clock, backend=backend)
-    node._owns_bus = True
+    node = SlamNode(Bus(bus_config), clock, backend=backend, owns_bus=True)
     node.spin()
     return 0

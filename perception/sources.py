@@ -1,7 +1,7 @@
-"""Camera sources behind one interface: ``frames()`` yields :class:`bus.camera.RgbdFrame`.
+"""Camera sources behind one interface: ``frames()`` yields :class:`common.camera.RgbdFrame`.
 
 The conversion between the in-memory frame and the ``camera/rgbd`` bus message lives in
-``bus.camera`` (re-exported here); this module has the recorded-MCAP source. The live bus source (a ``camera/rgbd`` reader of
+``common.camera`` (re-exported here); this module has the recorded-MCAP source. The live bus source (a ``camera/rgbd`` reader of
 one) and the RealSense source come with the perception node and the robot issue.
 """
 
@@ -12,7 +12,7 @@ from typing import Iterator, Protocol
 
 import numpy as np
 
-from bus.camera import BadFrameError, RgbdFrame, frame_from_msg, frame_to_msg  # noqa: F401 (re-exported)
+from common.camera import BadFrameError, RgbdFrame, frame_from_msg, frame_to_msg  # noqa: F401 (re-exported)
 
 CAMERA_TOPIC = "camera/rgbd"
 
@@ -30,7 +30,7 @@ class McapCameraSource:
         self.topic = topic
 
     def frames(self) -> Iterator[RgbdFrame]:
-        from bus.recording import read_messages
+        from common.recording import read_messages
 
         for record in read_messages(self.path, topics=[self.topic]):
             yield frame_from_msg(record.decode())

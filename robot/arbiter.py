@@ -25,7 +25,8 @@ import threading
 from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
-from bus.clock import Clock, SimClock, nanoseconds
+from common.clock import Clock, SimClock, nanoseconds
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from bus.node import Bus, Node, Received
 from bus_schemas import sk8o_msgs_pb2 as m
 from skills.safety_rules import GOOD_TRACKING, RETRACE_MAX_SPEED_MPS, RETRACE_MAX_YAW_RATE_RPS, STALE_POSE_S
@@ -63,8 +64,8 @@ class VelocityRef:
 class ArbiterLimits:
     """Hard limits enforced on every output (thesis: 0.25 m/s, 30 deg/s)."""
 
-    max_speed_mps: float = 0.25
-    max_yaw_rate_rps: float = math.radians(30.0)
+    max_speed_mps: float = MAX_SPEED_MPS
+    max_yaw_rate_rps: float = MAX_YAW_RATE_RPS
 
     def __post_init__(self) -> None:
         for name in ("max_speed_mps", "max_yaw_rate_rps"):
@@ -101,8 +102,9 @@ class Arbiter:
         self.watchdog_ns = nanoseconds(watchdog_s)
         self.manual_hold_ns = nanoseconds(manual_hold_s)
         self.pose_timeout_ns = None if pose_timeout_s is None else nanoseconds(pose_timeout_s)
-        self._pose_ns: int | None = None
-        self._tracked = False
+        self._slam_ns: int | None = None  # last slam/pose or slam/tracking received: SLAM is alive
+        self._pose_ns: int | None = None  # the newest pose's age reference: min(receipt, data stamp)
+        self._tracking_good = False
         self._auto: tuple[float, float] | None = None
         self._auto_ns: int | None = None
         self._auto_bad = False
@@ -132,10 +134,20 @@ class Arbiter:
         if active:
             self._manual_ns = int(now_ns)
 
-    def on_pose_source(self, now_ns: int, tracked: bool) -> None:
-        """A `slam/pose` (tracked) or `slam/tracking` message received at ``now_ns``: SLAM is alive."""
-        self._pose_ns = int(now_ns)
-        self._tracked = bool(tracked)
+    def on_pose(self, now_ns: int, stamp_ns: int) -> None:
+        """A `slam/pose` received at ``now_ns`` with data stamp ``stamp_ns``.
+
+        Its age counts from the older of the two (SLAM's latency counts, a stamp from the future
+        does not make it younger), the same rule as the executive's (skills.inputs.pose_age_s).
+        """
+        self._slam_ns = int(now_ns)
+        self._pose_ns = min(int(now_ns), int(stamp_ns)) if stamp_ns > 0 else int(now_ns)
+        self._tracking_good = True
+
+    def on_tracking(self, now_ns: int, good: bool) -> None:
+        """A `slam/tracking` received at ``now_ns``: SLAM is alive, and tracking or not."""
+        self._slam_ns = int(now_ns)
+        self._tracking_good = bool(good)
 
     def on_estop(self, latched: bool, reason: str = "") -> None:
         """Engage (latch) or clear the e-stop. Only an explicit clear releases it."""
@@ -164,14 +176,17 @@ class Arbiter:
             return MotorOutput(0.0, 0.0, Mode.ZERO, "non-finite auto command replaced by zero")
         assert self._auto is not None
         if self.pose_timeout_ns is not None:
-            if self._pose_ns is None:
+            if self._slam_ns is None:
                 return MotorOutput(0.0, 0.0, Mode.ZERO, "no pose from SLAM yet")
-            silent_ns = now_ns - self._pose_ns
+            silent_ns = now_ns - self._slam_ns
             if silent_ns > self.pose_timeout_ns:
                 return MotorOutput(0.0, 0.0, Mode.WATCHDOG,
                                    f"no pose from SLAM for {silent_ns / 1e9:.2f} s "
                                    f"(limit {self.pose_timeout_ns / 1e9:.2f} s)")
-            if not self._tracked:
+            # SLAM alive but lost, or tracking "ok" without a fresh pose (a restarted SLAM that is
+            # not aligned yet): the robot is blind, whatever the executive thinks.
+            pose_fresh = self._pose_ns is not None and now_ns - self._pose_ns <= self.pose_timeout_ns
+            if not (self._tracking_good and pose_fresh):
                 return self._blind(*self._auto)
         return self._clipped(*self._auto, Mode.AUTO, "")
 
@@ -179,7 +194,7 @@ class Arbiter:
         """Tracking lost: at most the blind-retrace limits (skills.safety_rules), whatever autonomy asks."""
         s = min(max(speed, -RETRACE_MAX_SPEED_MPS), RETRACE_MAX_SPEED_MPS)
         w = min(max(yaw_rate, -RETRACE_MAX_YAW_RATE_RPS), RETRACE_MAX_YAW_RATE_RPS)
-        out = self._clipped(s, w, Mode.AUTO, "tracking lost: blind-retrace limits")
+        out = self._clipped(s, w, Mode.AUTO, "no fresh tracked pose: blind-retrace limits")
         return out._replace(limited=out.limited or (s, w) != (speed, yaw_rate))
 
     def _clipped(self, speed: float, yaw_rate: float, mode: Mode, reason: str) -> MotorOutput:
@@ -264,12 +279,12 @@ class ArbiterNode(Node):
 
     def _on_pose(self, r: Received) -> None:
         with self._lock:
-            self.core.on_pose_source(self.clock.now_ns(), True)
+            self.core.on_pose(r.received_ns, r.msg.timestamp.ToNanoseconds() or r.stamp_ns)
             self._count("slam/pose")
 
     def _on_tracking(self, r: Received) -> None:
         with self._lock:
-            self.core.on_pose_source(self.clock.now_ns(), r.msg.state in GOOD_TRACKING)
+            self.core.on_tracking(r.received_ns, r.msg.state in GOOD_TRACKING)
             self._count("slam/tracking")
 
     def _count(self, name: str) -> None:

@@ -23,9 +23,10 @@ from typing import Any, NamedTuple
 
 import zenoh
 
-from bus.clock import Clock, nanoseconds
+from common.clock import Clock, nanoseconds
 from bus.node import LIVELINESS_PREFIX, Bus, Node, Received
-from bus.recording import McapRecordingWriter
+from common.recording import McapRecordingWriter
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t, motion_ref_t, robot_state_t
 
@@ -183,8 +184,8 @@ class JoystickScale:
     this is the one release that needs no operator credentials (docs/security.md).
     """
 
-    max_speed_mps: float = 0.25
-    max_yaw_rate_rps: float = math.radians(30.0)
+    max_speed_mps: float = MAX_SPEED_MPS
+    max_yaw_rate_rps: float = MAX_YAW_RATE_RPS
     deadzone: float = 0.05
     estop_button: int = 1  # B on an Xbox pad
     clear_button: int = 7  # START

@@ -7,7 +7,6 @@ so an empty file is a valid config for the real SK8O with a peer bus on loopback
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -18,9 +17,11 @@ from ruamel.yaml.comments import CommentedMap, CommentedSeq
 from ruamel.yaml.error import MarkedYAMLError
 
 from bus.config import BusConfig, BusConfigError
+from common.yamlpos import did_you_mean, node_position, problem_position
 from robot.arbiter import ArbiterLimits
 from robot.bridge import DEFAULT_LCM_URL, JoystickScale, LcmChannels, ReferenceScale, ScaleConfigError
 from robot.realsense import RealSenseSettings
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
 
 
 class RobotConfigError(ValueError):
@@ -70,15 +71,15 @@ SPEC: dict[str, dict[str, F]] = {
     "scale": {name: F("number", getattr(ReferenceScale, name), *ReferenceScale.RANGES[name])
               for name in ReferenceScale.RANGES},
     "joystick": {
-        "max_speed_mps": F("number", 0.25, 0.0, 3.0),
-        "max_yaw_rate_dps": F("number", 30.0, 0.0, 360.0),
+        "max_speed_mps": F("number", MAX_SPEED_MPS, 0.0, 3.0),
+        "max_yaw_rate_dps": F("number", MAX_YAW_RATE_DPS, 0.0, 360.0),
         "deadzone": F("number", 0.05, 0.0, 0.9),
         "estop_button": F("int", 1, 0, 127),
         "clear_button": F("int", 7, 0, 127),
     },
     "limits": {
-        "max_speed_mps": F("number", 0.25, 0.0, 3.0),
-        "max_yaw_rate_dps": F("number", 30.0, 0.0, 360.0),
+        "max_speed_mps": F("number", MAX_SPEED_MPS, 0.0, 3.0),
+        "max_yaw_rate_dps": F("number", MAX_YAW_RATE_DPS, 0.0, 360.0),
     },
     "arbiter": {
         "watchdog_s": F("number", 0.3, 0.05, 5.0),
@@ -115,29 +116,13 @@ class RobotConfig:
     source: str = "<defaults>"
 
 
-def _pos(node: Any, key: Any) -> tuple[int, int]:
-    try:
-        if isinstance(node, CommentedMap) and key in node:
-            line, col = node.lc.key(key)
-            return line + 1, col + 1
-        if isinstance(node, CommentedSeq) and isinstance(key, int):
-            line, col = node.lc.item(key)
-            return line + 1, col + 1
-        if hasattr(node, "lc"):
-            return node.lc.line + 1, node.lc.col + 1
-    except (AttributeError, KeyError, TypeError):
-        pass
-    return 1, 1
-
-
 class _Reader:
     def __init__(self, path: str, base_dir: Path) -> None:
         self.path = path
         self.base_dir = base_dir
 
     def fail(self, node: Any, key: Any, where: str, message: str) -> RobotConfigError:
-        line, col = _pos(node, key)
-        return RobotConfigError(self.path, line, col, where, message)
+        return RobotConfigError(self.path, *node_position(node, key), where, message)
 
     def keys(self, node: Any, allowed: tuple[str, ...], where: str, parent: Any, parent_key: Any) -> CommentedMap:
         if node is None:
@@ -146,10 +131,9 @@ class _Reader:
             raise self.fail(parent, parent_key, where or "(top level)", f"expected a mapping, got {node!r}")
         for key in node:
             if key not in allowed:
-                near = difflib.get_close_matches(str(key), allowed, n=1)
-                hint = f"; did you mean '{near[0]}'?" if near else ""
                 name = f"{where}.{key}" if where else str(key)
-                raise self.fail(node, key, name, f"unknown key, expected one of {', '.join(allowed)}{hint}")
+                raise self.fail(node, key, name, f"unknown key, expected one of {', '.join(allowed)}"
+                                f"{did_you_mean(str(key), allowed)}")
         return node
 
     def section(self, doc: CommentedMap, name: str) -> dict[str, Any]:
@@ -212,8 +196,7 @@ def parse_robot_config(text: str, path: str = "<robot config>", base_dir: Path |
     try:
         doc = YAML(typ="rt").load(text)
     except MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        line, col = problem_position(exc)
         raise RobotConfigError(path, line, col, "(yaml)", f"not valid YAML: {exc.problem or exc}") from None
     r = _Reader(path, base_dir or Path.cwd())
     doc = r.keys(doc, TOP_LEVEL, "", None, None)

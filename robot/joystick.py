@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bus.clock import WallClock
+from common.clock import WallClock
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t
 
 log = logging.getLogger("sk8o.robot.joystick")

@@ -14,9 +14,9 @@ import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from bus.clock import Clock
+from common.clock import Clock
 from bus.node import Bus, BusOpenError, Node, install_signal_handlers
-from bus.recording import McapRecordingWriter
+from common.recording import McapRecordingWriter
 from robot.arbiter import ArbiterNode
 from robot.bridge import BridgeError, LcmBridge
 from robot.config import RobotConfig, RobotConfigError, load_robot_config

@@ -2,7 +2,7 @@
 
 ``RealSenseSource`` opens either the connected camera or a librealsense recording (.db3, or .bag where
 the library still reads it) through the same ``rs.pipeline`` path, and yields
-:class:`bus.camera.RgbdFrame` with the colour stream's intrinsics as the device reports them and
+:class:`common.camera.RgbdFrame` with the colour stream's intrinsics as the device reports them and
 depth converted to millimetres with the device's depth scale.
 
 ``RealSenseNode`` publishes those frames. When frames stop arriving it marks the camera lost: it
@@ -21,10 +21,10 @@ from typing import Iterator
 
 import numpy as np
 
-from bus.camera import Intrinsics, RgbdFrame
-from bus.clock import Clock
+from common.camera import Intrinsics, RgbdFrame
+from common.clock import Clock
 from bus.node import Bus, Node
-from bus.camera import frame_to_msg
+from common.camera import frame_to_msg
 
 log = logging.getLogger("sk8o.robot.realsense")
 
@@ -94,7 +94,7 @@ class RealSenseSource:
     """Aligned RGB-D framesets from a D455 or a recording, through ``rs.pipeline``."""
 
     def __init__(self, settings: RealSenseSettings | None = None, clock: Clock | None = None) -> None:
-        from bus.clock import WallClock
+        from common.clock import WallClock
 
         self.settings = settings or RealSenseSettings()
         self.clock = clock or WallClock()

@@ -14,7 +14,7 @@ from typing import Iterable
 
 import numpy as np
 
-from bus.camera import Intrinsics, RgbdFrame
+from common.camera import Intrinsics, RgbdFrame
 
 DEVICE_NAME = "Intel RealSense D455 (software recording)"
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bus.geometry import make_transform, rotation_from_ypr
+from common.geometry import make_transform, rotation_from_ypr
 from sim.robot import RobotParams
 
 GRAVITY_MPS2 = 9.81

@@ -8,7 +8,7 @@ board would report, with the wheels' measured motion) and ``clock`` on the sim c
 
 Two modes:
 - ``realtime``: steps every 1/15 s of the node's clock (a wall clock live);
-- ``lockstep``: owns a :class:`bus.clock.SimClock`, steps as fast as the consumers allow: after
+- ``lockstep``: owns a :class:`common.clock.SimClock`, steps as fast as the consumers allow: after
   publishing a frame it waits until a ``cmd/motors`` stamped at or after that frame arrives (the
   loop perception -> executive -> arbiter has handled it), or a timeout, then advances the clock.
 """
@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
-from bus.camera import D455_640x480, Intrinsics, RgbdFrame, frame_to_msg
-from bus.clock import Clock, SimClock, WallClock, nanoseconds
-from bus.geometry import fill_transform, invert_transform, pose2d_from_camera
+from common.camera import D455_640x480, Intrinsics, RgbdFrame, frame_to_msg
+from common.clock import Clock, SimClock, WallClock, nanoseconds
+from common.geometry import fill_transform, invert_transform, pose2d_from_camera
 from bus.node import Bus, Node, Received
 from sim.collision import nearest_obstacle
 from sim.dynamics import RobotState, Sk8oDynamics
@@ -322,7 +322,7 @@ class SimNode(Node):
 
 
 def serve(world: str | World, bus: Bus | None = None, mode: str = "realtime", seed: int = 0,
-          width: int = 640, height: int = 480, steps: int | None = None) -> int:
+          width: int = 640, height: int = 480, steps: int | None = None, clock: Clock | None = None) -> int:
     """Run the sim node until SIGINT/SIGTERM (or ``steps`` lockstep periods); exit status.
 
     The body of ``sk8o node sim --world W``: ``world`` is a world name or YAML path.
@@ -333,7 +333,7 @@ def serve(world: str | World, bus: Bus | None = None, mode: str = "realtime", se
     if isinstance(world, str):
         world = load_world(world)
     intrinsics = D455_640x480 if (width, height) == (640, 480) else D455_640x480.scaled(width, height)
-    node = SimNode(world, bus, mode=mode, intrinsics=intrinsics, seed=seed)
+    node = SimNode(world, bus, clock, mode=mode, intrinsics=intrinsics, seed=seed)
     if mode == "realtime":
         node.start()
         node.spin()

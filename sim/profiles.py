@@ -15,15 +15,16 @@ from typing import Iterator
 
 import numpy as np
 
-from bus.camera import D455_640x480, Intrinsics, RgbdFrame
-from bus.geometry import invert_transform
+from common.camera import D455_640x480, Intrinsics, RgbdFrame
+from common.geometry import invert_transform
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from sim.dynamics import Sk8oDynamics
 from sim.render import Renderer
 from sim.robot import RobotParams
 from sim.world import World
 
-SPEED_MPS = 0.25
-YAW_RATE_RPS = math.radians(30.0)
+SPEED_MPS = MAX_SPEED_MPS
+YAW_RATE_RPS = MAX_YAW_RATE_RPS
 SETTLE_S = 1.5  # standing still before turning in place and at the end, so the lag dies out
 
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from bus.camera import DEPTH_MAX_M, DEPTH_MIN_M, D455_640x480, Intrinsics, RgbdFrame
+from common.camera import DEPTH_MAX_M, DEPTH_MIN_M, D455_640x480, Intrinsics, RgbdFrame
 from sim.textures import LEVELS, TEXELS_PER_M, TILE_TEXELS, material_levels
 from sim.world import World
 

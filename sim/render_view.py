@@ -12,8 +12,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from bus.camera import D455_640x480, Intrinsics, RgbdFrame
-from bus.geometry import make_transform, rot_z
+from common.camera import D455_640x480, Intrinsics, RgbdFrame
+from common.geometry import make_transform, rot_z
 from sim.render import Renderer
 from sim.robot import RobotParams
 from sim.world import World

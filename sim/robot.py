@@ -18,7 +18,7 @@ from ruamel.yaml import YAML
 from ruamel.yaml.comments import CommentedMap
 from ruamel.yaml.error import MarkedYAMLError
 
-from bus.geometry import R_BODY_OPTICAL, make_transform, rot_y
+from common.geometry import R_BODY_OPTICAL, make_transform, rot_y
 
 DEFAULT_ROBOT_YAML = Path(__file__).resolve().parent / "robot.yaml"
 

@@ -25,17 +25,17 @@ import numpy as np
 from foxglove_schemas_protobuf.Log_pb2 import Log
 
 from bus import Bus, BusConfig, Node, SimClock
-from bus.camera import D455_640x480, RgbdFrame, frame_to_msg
-from bus.clock import nanoseconds
+from common.camera import D455_640x480, RgbdFrame, frame_to_msg
+from common.clock import nanoseconds
 from bus.node import DIAGNOSTICS_PERIOD_S, Received
-from bus.recording import McapRecordingWriter
+from common.recording import McapRecordingWriter
 from bus_schemas import sk8o_msgs_pb2 as m
 from executive.inputs import InputCollector
 from executive.mission import load_mission
 from executive.mission.worlds import mission_world
 from executive.node import ExecutivePublisher
 from executive.runtime import Executive
-from perception.node import PerceptionConfig
+from perception.core import PerceptionConfig
 from perception.pipeline import PerceptionPipeline
 from robot.arbiter import Arbiter
 from sim.node import SimCore, Truth, robot_state_msg, truth_to_msg
@@ -296,12 +296,12 @@ class ScenarioRunner:
             tracking_ok = out.tracking.state in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED)
             if out.pose is not None:
                 self._publish("perception", "slam/pose", out.pose, now, True)
-                self.arbiter.on_pose_source(now, True)
+                self.arbiter.on_pose(now, out.pose.timestamp.ToNanoseconds())
                 self.history.estimate_xy.append((out.pose.robot.x_m, out.pose.robot.y_m))
             # Every frame yields a pose or a tracking status: the arbiter hears SLAM is alive.
             if out.tracking_changed or out.pose is None or now - last_tracking_pub_ns >= 1e9:
                 self._publish("perception", "slam/tracking", out.tracking, now, True)
-                self.arbiter.on_pose_source(now, tracking_ok)
+                self.arbiter.on_tracking(now, tracking_ok)
                 last_tracking_pub_ns = now
             if now >= next_grid_ns:
                 next_grid_ns += int(cfg.grid_period_s * 1e9)

@@ -11,7 +11,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from bus.geometry import make_transform, quaternion_from_rotation, rotation_from_quaternion
+from common.geometry import make_transform, quaternion_from_rotation, rotation_from_quaternion
 
 
 class TumFormatError(ValueError):

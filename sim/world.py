@@ -16,7 +16,6 @@ read, nesting and YAML alias expansion are bounded, so /dev/zero, a fifo or an a
 
 from __future__ import annotations
 
-import difflib
 import hashlib
 import math
 import os
@@ -32,8 +31,9 @@ from ruamel.yaml.composer import Composer
 from ruamel.yaml.error import MarkedYAMLError
 from ruamel.yaml.events import AliasEvent
 
-from bus.geometry import make_transform, rot_z
-from bus.gridmap import GridGeometry
+from common.geometry import make_transform, rot_z
+from common.gridmap import GridGeometry
+from common.yamlpos import byte_position, did_you_mean, mark_position, node_position, problem_position
 
 WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
 WORLD_SUFFIXES = (".yaml", ".yml")
@@ -241,10 +241,8 @@ def load_world(name_or_path: str | Path) -> World:
         candidate = WORLDS_DIR / f"{name_or_path}.yaml"
         if not candidate.exists():
             names = list_worlds()
-            near = difflib.get_close_matches(str(name_or_path), names, n=1)
-            hint = f"; did you mean '{near[0]}'?" if near else ""
-            raise WorldError(str(name_or_path), 0, 0, "world",
-                             f"expected one of {', '.join(names)} or a .yaml path{hint}")
+            raise WorldError(str(name_or_path), 0, 0, "world", f"expected one of {', '.join(names)} or a .yaml "
+                             f"path{did_you_mean(str(name_or_path), names)}")
         path = candidate
     text = _read_world_text(path)
     yaml = YAML(typ="rt")
@@ -252,14 +250,12 @@ def load_world(name_or_path: str | Path) -> World:
     try:
         doc = yaml.load(text)
     except _TooDeep as exc:
-        raise WorldError(str(path), exc.mark.line + 1, exc.mark.column + 1, "yaml",
+        raise WorldError(str(path), *mark_position(exc.mark), "yaml",
                          f"nested deeper than {MAX_WORLD_DEPTH} levels") from None
     except RecursionError:  # defensive: _DepthComposer stops long before
         raise WorldError(str(path), 1, 1, "yaml", "nested too deeply to read") from None
     except MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        line = mark.line + 1 if mark else 0
-        col = mark.column + 1 if mark else 0
+        line, col = problem_position(exc, default=(0, 0))
         raise WorldError(str(path), line, col, "yaml", f"not valid YAML: {exc.problem}") from None
     _check_expansion(doc, str(path))
     return _Parser(str(path)).world(doc, default_name=path.stem)
@@ -291,9 +287,7 @@ def _read_world_text(path: Path) -> str:
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        line = data.count(b"\n", 0, exc.start) + 1
-        column = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
-        raise WorldError(str(path), line, column, "yaml", "not UTF-8 text") from None
+        raise WorldError(str(path), *byte_position(data, exc.start), "yaml", "not UTF-8 text") from None
 
 
 def _file_kind(mode: int) -> str:
@@ -345,12 +339,8 @@ def _check_expansion(doc: Any, path: str) -> None:
         while stack:
             value = stack.pop()
             left -= 1
-            if left < 0:
-                try:
-                    line, col = doc.lc.key(key)
-                except (KeyError, TypeError):  # a key merged in with <<: no position of its own
-                    line, col = 0, 0
-                raise WorldError(path, line + 1, col + 1, str(key),
+            if left < 0:  # a key merged in with << has no position of its own: 1:1
+                raise WorldError(path, *node_position(doc, key), str(key),
                                  f"the world expands to more than {MAX_WORLD_VALUES} values (through YAML aliases?)")
             if isinstance(value, dict):
                 stack.extend(value.values())
@@ -368,19 +358,8 @@ class _Parser:
         self.path = path
 
     def fail(self, node: Any, key: Any, where: str, message: str) -> WorldError:
-        line, col = 1, 1
-        try:
-            if isinstance(node, CommentedMap) and key in node:
-                line, col = node.lc.key(key)
-                line, col = line + 1, col + 1
-            elif isinstance(node, CommentedSeq) and isinstance(key, int) and key < len(node):
-                line, col = node.lc.item(key)
-                line, col = line + 1, col + 1
-            elif hasattr(node, "lc"):
-                line, col = node.lc.line + 1, node.lc.col + 1
-        except (AttributeError, KeyError, TypeError):
-            pass
-        return WorldError(self.path, line, col, where, message)
+        """The error at key (or item) `key` of `node`, else at `node`, else at 1:1."""
+        return WorldError(self.path, *node_position(node, key), where, message)
 
     def mapping(self, node: Any, where: str, allowed: dict[str, bool], parent: Any = None,
                 parent_key: Any = None) -> CommentedMap:
@@ -389,10 +368,8 @@ class _Parser:
             raise self.fail(parent, parent_key, where, f"expected a mapping, got {_show(node)}")
         for key in node:
             if key not in allowed:
-                near = difflib.get_close_matches(str(key), list(allowed), n=1)
-                hint = f"; did you mean '{near[0]}'?" if near else ""
                 raise self.fail(node, key, f"{where}.{key}" if where else str(key),
-                                f"unknown key, expected one of {', '.join(allowed)}{hint}")
+                                f"unknown key, expected one of {', '.join(allowed)}{did_you_mean(str(key), allowed)}")
         for key, required in allowed.items():
             if required and key not in node:
                 raise self.fail(parent if parent is not None else node, parent_key, where or key,
@@ -443,10 +420,8 @@ class _Parser:
         if not isinstance(value, str):
             raise self.fail(node, key, name, f"expected a string, got {_show(value)}")
         if choices is not None and value not in choices:
-            near = difflib.get_close_matches(value, choices, n=1)
-            hint = f"; did you mean '{near[0]}'?" if near else ""
             raise self.fail(node, key, name,
-                            f"expected one of {', '.join(choices)}, got '{value}'{hint}")
+                            f"expected one of {', '.join(choices)}, got '{value}'{did_you_mean(value, choices)}")
         return value
 
     def integer(self, node: CommentedMap, key: str, where: str, default: int) -> int:

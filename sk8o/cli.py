@@ -1,8 +1,12 @@
 """The `sk8o` command line.
 
+Exit status, the same for every command: 0 done and the outcome is good; 1 done and the outcome
+is negative (validate found errors, the mission failed, the executive refused a command, nothing
+answered); 2 not done: command-line misuse, or an input that is missing, unreadable or invalid
+(mission, world, recording, config), or a bus that cannot be opened. 130 on Ctrl-C.
+
 Each subcommand lives in its own module in `sk8o/commands/`, which defines
-`register(subparsers)`. Commands that a later piece of work fills in are listed in PLANNED and answer
-clearly that they are not available yet (exit status 2) until their module exists.
+`register(subparsers)`; a module that fails to import still shows up and says why (exit status 2).
 """
 
 from __future__ import annotations
@@ -15,19 +19,6 @@ import sys
 
 import sk8o.commands as commands_pkg
 
-PLANNED = {
-    "sim": "run a mission in simulation with the full stack",
-    "run": "run a mission on the robot",
-    "validate": "check mission files",
-    "show": "print a mission's tree",
-    "replay": "re-publish a recording on the bus",
-    "inspect": "summarise a recording and its decision timeline",
-    "rerun": "re-execute the executive on a recording and compare decisions",
-    "plot": "draw a recording's run as a PNG",
-    "view": "Foxglove WebSocket view of the bus or a recording",
-}
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="sk8o",
@@ -37,7 +28,6 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("-v", "--verbose", action="store_true", help="log debug messages")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    registered: set[str] = set()
     for info in sorted(pkgutil.iter_modules(commands_pkg.__path__), key=lambda i: i.name):
         if info.name.startswith("_"):
             continue
@@ -45,19 +35,11 @@ def build_parser() -> argparse.ArgumentParser:
             module = importlib.import_module(f"sk8o.commands.{info.name}")
         except Exception as exc:  # noqa: BLE001 - one broken command must not take the CLI down
             _broken(sub, info.name, exc)
-            registered.add(info.name)
             continue
         register = getattr(module, "register", None)
         if register is None:
             continue
-        before = set(sub.choices)
         register(sub)
-        registered |= set(sub.choices) - before
-    for name, what in PLANNED.items():
-        if name not in registered:
-            p = sub.add_parser(name, help=f"{what} (not available yet)", add_help=True)
-            p.add_argument("rest", nargs=argparse.REMAINDER, help=argparse.SUPPRESS)
-            p.set_defaults(func=_not_available(name, what))
     return parser
 
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 from py_trees.common import Status
 
-from bus.geometry import wrap_angle
+from common.geometry import wrap_angle
 from skills.base import Skill
 from skills.control.path import Polyline
 from skills.safety_rules import RETRACE_MAX_DISTANCE_M, RETRACE_MAX_SPEED_MPS, RETRACE_MAX_YAW_RATE_RPS
@@ -26,6 +26,8 @@ SPEC = register_skill(
     doc="Reverse slowly along the trail just driven (ground the robot stood on) for at most distance_m; "
         "with a tracked pose, or on wheel odometry while tracking is lost (only when the motor board reports "
         "it; otherwise zero and FAILURE). SUCCESS at the distance or the trail's end.",
+    reads=(),
+    writes=(),
 )
 
 _MAX_TRAIL_BEND_RAD = math.radians(45.0)  # a sharper bend would need a turn on the spot: not blind

@@ -5,6 +5,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from bus_schemas import sk8o_msgs_pb2 as m
+from skills import keys
 from skills.base import Skill
 from skills.spec import Param, behaviour_for, register_skill
 
@@ -18,12 +19,15 @@ SPEC = register_skill(
     ],
     doc="Send perception/control CLEAR_REGION around the robot (Nav2's clear-costmap recovery): noise or a "
         "moved object that hems the robot in is forgotten and re-mapped from the next frames. SUCCESS at once.",
+    reads=(),
+    writes=(keys.MARKED_OBSTACLES,),
 )
 
 
 @behaviour_for("clear_local_map")
 class ClearLocalMap(Skill):
-    """Reads: pose. Writes: `perception/control` (CLEAR_REGION), blackboard `marked_obstacles` if asked.
+    """Reads: pose. Writes: `perception/control` (CLEAR_REGION); empties `marked_obstacles` if asked.
+    Blackboard keys: SPEC.reads / SPEC.writes, enforced.
 
     SUCCESS once the request is sent; FAILURE without a pose. Sends no command (zero). Halted: nothing.
     Cells that are forgotten are unknown, not free: the robot will not drive into them before the camera
@@ -41,6 +45,6 @@ class ClearLocalMap(Skill):
         msg.timestamp.FromNanoseconds(self.ctx.now_ns)
         self.ctx.out.perception.append(msg)
         if self.params["forget_marks"]:
-            self.ctx.blackboard.set("marked_obstacles", [])
+            self.ctx.blackboard.set(keys.MARKED_OBSTACLES, [])
         self.say(f"cleared the map within {radius:.1f} m of ({pose[0]:.2f}, {pose[1]:.2f})")
         return Status.SUCCESS

@@ -8,12 +8,15 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from bus_schemas import sk8o_msgs_pb2 as m
+from skills import keys
 from skills.control.motion import MotionMemory
 from skills.inputs import InputSnapshot
 
@@ -32,21 +35,87 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
+class PortError(RuntimeError):
+    """A skill read or wrote a blackboard key its spec does not declare (a programming error).
+
+    Raised inside the skill's tick, so the executive fails the mission with this text, names the skill and
+    its mission line, and sends zero - and a test that ticks the skill sees it at once.
+    """
+
+
+@dataclass(frozen=True)
+class Ports:
+    """The blackboard keys one skill node may read and write, from its spec (`register_skill`).
+
+    declared False: the spec says nothing, so every key is refused.
+    """
+
+    skill: str
+    node: str
+    reads: tuple[str, ...]
+    writes: tuple[str, ...]
+    declared: bool = True
+
+    def allows(self, access: str, key: str) -> bool:
+        return key in (self.reads if access == "read" else self.writes)
+
+    def refusal(self, access: str, key: str) -> str:
+        verb = "reads" if access == "read" else "writes"
+        node = f" (node {self.node!r})" if self.node and self.node != self.skill else ""
+        if not self.declared:
+            return (f"skill {self.skill!r}{node} {verb} blackboard key {key!r} but declares no blackboard ports: "
+                    f"add reads=(...), writes=(...) to register_skill({self.skill!r}, ...)")
+        declared = ", ".join(self.reads if access == "read" else self.writes) or "nothing"
+        return (f"skill {self.skill!r}{node} {verb} blackboard key {key!r}, which it does not declare "
+                f"(it {verb} {declared}): add it to {verb}=(...) in register_skill({self.skill!r}, ...)")
+
+
 class Blackboard:
-    """Key-value state shared by skills, with the changes of each tick recorded for snapshots."""
+    """Key-value state shared by skills, with the changes of each tick recorded for snapshots.
+
+    While a skill runs (its tick and its stop, see skills.base.Skill) its declared ports are in force: a
+    `get` of a key it does not read, or a `set`/`delete` of a key it does not write, raises PortError.
+    Outside any skill - the executive applying an operator SET_GOAL, building the status, taking the
+    changes; tests and tools inspecting the board - every key is open. The check touches neither the
+    values nor the recorded changes, so snapshots are what they were without it.
+    """
 
     def __init__(self) -> None:
         self._data: dict[str, Any] = {}
         self._changes: dict[str, str] = {}
+        self._ports: list[Ports] = []  # the running skill's ports on top (a stop inside a tick nests)
+        self.trace: set[tuple[str, str, str]] | None = None
+        """When a set: every access a skill makes is added as (skill, "read" or "write", key)."""
+
+    @contextmanager
+    def ports(self, ports: Ports) -> Iterator[None]:
+        """Hold every access to `ports` until the block ends (skills.base.Skill wraps tick and stop)."""
+        self._ports.append(ports)
+        try:
+            yield
+        finally:
+            self._ports.pop()
+
+    def _check(self, access: str, key: str) -> None:
+        if not self._ports:
+            return  # the executive itself
+        ports = self._ports[-1]
+        if not ports.allows(access, key):
+            raise PortError(ports.refusal(access, key))
+        if self.trace is not None:
+            self.trace.add((ports.skill, access, key))
 
     def get(self, key: str, default: Any = None) -> Any:
+        self._check("read", key)
         return self._data.get(key, default)
 
     def set(self, key: str, value: Any) -> None:
+        self._check("write", key)
         self._data[key] = value
         self._changes[key] = json.dumps(_jsonable(value), sort_keys=True)
 
     def delete(self, key: str) -> None:
+        self._check("write", key)
         if key in self._data:
             del self._data[key]
             self._changes[key] = "null"
@@ -117,5 +186,5 @@ class ExecutiveContext:
         self.out.logs.append((level, text))
 
     def goal(self) -> tuple[float, float] | None:
-        g = self.blackboard.get("goal")
+        g = self.blackboard.get(keys.GOAL)
         return None if g is None else (float(g[0]), float(g[1]))

@@ -7,6 +7,7 @@ import math
 import numpy as np
 from py_trees.common import Status
 
+from skills import keys
 from skills.base import Skill
 from skills.control import LAWS, CarrotFollower, FollowerParams
 from skills.control.free_space import FootprintCheck
@@ -48,6 +49,8 @@ SPEC = register_skill(
         "heading error and stops before cells not seen free; RUNNING until within tolerance_m of the goal "
         "(SUCCESS); FAILURE on no progress or a stall (cells ahead marked occupied); zero command on every "
         "termination.",
+    reads=(keys.PATH, keys.PATH_ID, keys.MARKED_OBSTACLES),
+    writes=(keys.CARROT, keys.CROSS_TRACK_M, keys.FREE_AHEAD_M, keys.MARKED_OBSTACLES),
 )
 
 # How far ahead of the footprint a stall marks the cells it could not see as occupied.
@@ -58,9 +61,9 @@ STALL_MARK_DEPTH_M = 0.1
 class FollowCarrot(Skill):
     """Steer towards a carrot on the path at the control rate, never into space not seen free.
 
-    Reads: pose, grid, `robot/state` (measured motion), blackboard `path`, `path_id`, `marked_obstacles`.
-    Writes: `cmd/auto` (speed, yaw rate); blackboard `carrot`, `cross_track_m`, `free_ahead_m`, and
-    `marked_obstacles` on a stall.
+    Reads: pose, grid, `robot/state` (measured motion), the path. Writes: `cmd/auto` (speed, yaw rate),
+    the carrot and tracking figures, and `marked_obstacles` on a stall. Blackboard keys: SPEC.reads /
+    SPEC.writes, enforced.
     SUCCESS within `tolerance_m` of the path's end; FAILURE when there is no path, when the distance to
     the goal has not shrunk for `no_progress_timeout_s`, or on a stall ("stalled: ..."). RUNNING otherwise
     (also while stopped before unseen cells, turning to look at them).
@@ -82,7 +85,7 @@ class FollowCarrot(Skill):
         self._commanded_mps = 0.0
 
     def update(self) -> Status:
-        path = self.ctx.blackboard.get("path")
+        path = self.ctx.blackboard.get(keys.PATH)
         pose = self.ctx.inputs.robot_xy_yaw()
         if path is None or len(path) < 2:
             self.say("no path to follow")
@@ -90,7 +93,7 @@ class FollowCarrot(Skill):
         if pose is None:
             self.say("no pose")
             return Status.RUNNING
-        path_id = self.ctx.blackboard.get("path_id")
+        path_id = self.ctx.blackboard.get(keys.PATH_ID)
         if path_id != self._path_id:  # a new plan: progress is measured along it from here on
             self._path_id = path_id
             self.follower.reset()
@@ -113,10 +116,10 @@ class FollowCarrot(Skill):
             return Status.SUCCESS
         self.ctx.drive(cmd.speed_mps, cmd.yaw_rate_rps, self.name)
         self._commanded_mps = cmd.speed_mps
-        self.ctx.blackboard.set("cross_track_m", round(cmd.cross_track_m, 3))
-        self.ctx.blackboard.set("carrot", (round(cmd.carrot_xy[0], 3), round(cmd.carrot_xy[1], 3)))
+        self.ctx.blackboard.set(keys.CROSS_TRACK_M, round(cmd.cross_track_m, 3))
+        self.ctx.blackboard.set(keys.CARROT, (round(cmd.carrot_xy[0], 3), round(cmd.carrot_xy[1], 3)))
         if cmd.free is not None:
-            self.ctx.blackboard.set("free_ahead_m", round(cmd.free.distance_m, 2))
+            self.ctx.blackboard.set(keys.FREE_AHEAD_M, round(cmd.free.distance_m, 2))
         if cmd.distance_remaining_m < self._best_remaining_m - 0.05:
             self._best_remaining_m = cmd.distance_remaining_m
             self._progress_ns = self.ctx.now_ns
@@ -159,7 +162,8 @@ class FollowCarrot(Skill):
         lateral = np.linspace(-r, r, 5)
         cx, cy = x + ahead * math.cos(yaw), y + ahead * math.sin(yaw)
         marks = [(round(cx - l * math.sin(yaw), 3), round(cy + l * math.cos(yaw), 3)) for l in lateral]
-        self.ctx.blackboard.set("marked_obstacles", list(self.ctx.blackboard.get("marked_obstacles", [])) + marks)
+        board = self.ctx.blackboard
+        board.set(keys.MARKED_OBSTACLES, list(board.get(keys.MARKED_OBSTACLES, [])) + marks)
 
     def terminate(self, new_status: Status) -> None:
         self._commanded_mps = 0.0

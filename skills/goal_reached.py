@@ -6,6 +6,7 @@ import math
 
 from py_trees.common import Status
 
+from skills import keys
 from skills.base import Skill
 from skills.params import TOLERANCE, goal_param
 from skills.spec import behaviour_for, register_skill
@@ -15,12 +16,14 @@ SPEC = register_skill(
     category="condition",
     params=[goal_param("goal in the map frame; omitted: the blackboard goal"), TOLERANCE],
     doc="Condition: SUCCESS when the robot is within tolerance_m of the goal, FAILURE otherwise.",
+    reads=(keys.GOAL,),
+    writes=(),
 )
 
 
 @behaviour_for("goal_reached")
 class GoalReached(Skill):
-    """Condition. Reads: pose, blackboard `goal` (or the parameter).
+    """Condition. Reads: pose, the `goal` parameter or else the blackboard goal (SPEC.reads).
     SUCCESS within `tolerance_m`; FAILURE otherwise (also without pose or goal). Halted: nothing."""
 
     def update(self) -> Status:

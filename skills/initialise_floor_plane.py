@@ -5,6 +5,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from bus_schemas import sk8o_msgs_pb2 as m
+from skills import keys
 from skills.base import Skill
 from skills.spec import Param, behaviour_for, register_skill
 
@@ -14,6 +15,8 @@ SPEC = register_skill(
                   doc="give up and fail after this long without a published floor")],
     doc="Ask perception to fit the floor plane; SUCCESS when the floor is published, FAILURE with "
         "perception's reason or after timeout_s.",
+    reads=(),
+    writes=(keys.FLOOR_HEIGHT_M,),
 )
 
 
@@ -22,7 +25,7 @@ class InitialiseFloorPlane(Skill):
     """Request a floor fit and wait for perception's answer.
 
     Reads: the `perception/floor` input. Writes: a `perception/control` INIT_FLOOR request on start;
-    blackboard `floor_height_m`.
+    the floor height (blackboard keys: SPEC.reads / SPEC.writes, enforced).
     SUCCESS when a valid floor newer than the request arrives; FAILURE with perception's reason when it
     reports an invalid floor, or after `timeout_s`. RUNNING while waiting, with zero command.
     Halted: nothing to undo (zero command is the default).
@@ -36,7 +39,7 @@ class InitialiseFloorPlane(Skill):
         floor = self.ctx.inputs.floor
         if floor is not None and floor.msg.timestamp.ToNanoseconds() >= self._start_ns:
             if floor.msg.valid:
-                self.ctx.blackboard.set("floor_height_m", floor.msg.camera_height_m)
+                self.ctx.blackboard.set(keys.FLOOR_HEIGHT_M, floor.msg.camera_height_m)
                 self.say(f"floor found: camera {floor.msg.camera_height_m:.3f} m above it")
                 return Status.SUCCESS
             self.say(f"floor not found: {floor.msg.reason}")

@@ -14,6 +14,8 @@ SPEC = register_skill(
         Param("level", "str", default="info", choices=("debug", "info", "warning", "error")),
     ],
     doc="Log message at level on the bus; SUCCESS at once.",
+    reads=(),
+    writes=(),
 )
 
 

@@ -17,6 +17,8 @@ SPEC = register_skill(
               doc="succeed earlier once the grid has this many known cells (0: wait the full duration)"),
     ],
     doc="Hold zero velocity while the map fills; SUCCESS after duration_s or once min_known_cells are known.",
+    reads=(),
+    writes=(),
 )
 
 

@@ -9,15 +9,12 @@ from __future__ import annotations
 
 from skills.planning.planner import PLANNERS
 from skills.spec import Param
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
 
 __all__ = ["ALLOW_UNKNOWN", "CLEARANCE", "COSTMAP_PARAMS", "INFER_GAP", "INFLATION", "MAX_SPEED_MPS",
            "MAX_YAW_RATE_DPS", "PLANNER", "PLANNERS", "ROBOT_RADIUS", "SHADOW_REACH", "TOLERANCE",
            "goal_param"]
 
-MAX_SPEED_MPS = 0.25
-"""Robot forward speed limit (thesis: velocity reference 8 = 25 cm/s)."""
-MAX_YAW_RATE_DPS = 30.0
-"""Robot yaw-rate limit (thesis: yaw-rate reference 1.0 = 30 deg/s; SLAM loses tracking above it)."""
 
 
 def goal_param(doc: str) -> Param:

@@ -7,6 +7,7 @@ import math
 from py_trees.common import Status
 
 from bus_schemas import sk8o_msgs_pb2 as m
+from skills import keys
 from skills.base import Skill
 from skills.spec import Param, behaviour_for, register_skill
 
@@ -23,6 +24,8 @@ SPEC = register_skill(
     ],
     doc="Guard: while a camera rate exceeds its limit, pause mapping (perception/control) and hold "
         "replanning; resumes when the rates are back. Motion blur smears the map above these rates.",
+    reads=(),
+    writes=(keys.RATE_PAUSED,),
 )
 
 
@@ -31,7 +34,7 @@ class PauseOnExcessiveRate(Skill):
     """Guard condition on the camera's yaw and pitch rates (thesis section 5.1: motion blur).
 
     Reads: pose rates. Writes: PAUSE_MAPPING / RESUME_MAPPING on `perception/control` at each change;
-    blackboard `rate_paused`.
+    whether it is paused (blackboard keys: SPEC.reads / SPEC.writes, enforced).
     SUCCESS while the rates are within limits (for `resume_after_s` after a pause); RUNNING while paused
     (the guarded branch is halted). Never fails. Halted: if mapping was paused, it is resumed.
     """
@@ -53,7 +56,7 @@ class PauseOnExcessiveRate(Skill):
             if not self._paused:
                 self._paused = True
                 self.ctx.counters["rate_pauses"] += 1
-                self.ctx.blackboard.set("rate_paused", True)
+                self.ctx.blackboard.set(keys.RATE_PAUSED, True)
                 self.ctx.request_perception(m.PerceptionControl.PAUSE_MAPPING,
                                             f"rates yaw {yaw_dps:.0f} deg/s pitch {pitch_dps:.0f} deg/s")
         elif self._paused and now - self._calm_since_ns >= self.params["resume_after_s"] * 1e9:
@@ -66,7 +69,7 @@ class PauseOnExcessiveRate(Skill):
 
     def _resume(self, reason: str) -> None:
         self._paused = False
-        self.ctx.blackboard.set("rate_paused", False)
+        self.ctx.blackboard.set(keys.RATE_PAUSED, False)
         self.ctx.request_perception(m.PerceptionControl.RESUME_MAPPING, reason)
 
     def terminate(self, new_status: Status) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from skills import keys
 from skills.base import Skill
 from skills.params import ALLOW_UNKNOWN, COSTMAP_PARAMS, PLANNER, goal_param
 from skills.planning_step import plan_once
@@ -19,6 +20,8 @@ SPEC = register_skill(
     ],
     doc="Plan from the current pose to the goal on the inflated grid, write the path to the blackboard and "
         "publish plan/path; FAILURE with the planner's reason.",
+    reads=(keys.GOAL, keys.PATH_ID, keys.MARKED_OBSTACLES),
+    writes=(keys.PATH, keys.PATH_ID),
 )
 
 
@@ -26,8 +29,8 @@ SPEC = register_skill(
 class Plan(Skill):
     """Plan once, BFS by default (A* optional), known-free cells first, then unknown ones.
 
-    Reads: pose, grid, blackboard `goal` (or the `goal` parameter). Writes: blackboard `path`,
-    `path_id`; publishes `plan/path`.
+    Reads: pose, grid, the goal (parameter, or else the blackboard's). Writes: the path; publishes
+    `plan/path`. Blackboard keys: SPEC.reads / SPEC.writes, enforced.
     SUCCESS with a path; FAILURE with the planner's reason (no pose, no grid, unreachable goal...).
     Halted: nothing to undo.
     """

@@ -11,7 +11,8 @@ from typing import Any
 
 import numpy as np
 
-from bus.gridmap import GridGeometry, OutsideGridError
+from common.gridmap import GridGeometry, OutsideGridError
+from skills import keys
 from skills.context import ExecutiveContext
 from skills.inputs import GridView
 from skills.planning import PlanningError, plan_path, plan_to_msg
@@ -68,7 +69,7 @@ def costmap_config(params: dict[str, Any]) -> CostmapConfig:
 
 def marked_obstacles(ctx: ExecutiveContext) -> np.ndarray:
     """Map points the executive itself marked occupied (where the robot stalled)."""
-    return np.asarray(ctx.blackboard.get("marked_obstacles", []), dtype=float).reshape(-1, 2)
+    return np.asarray(ctx.blackboard.get(keys.MARKED_OBSTACLES, []), dtype=float).reshape(-1, 2)
 
 
 def costmap_for(ctx: ExecutiveContext, grid: GridView, params: dict[str, Any]) -> Costmap:
@@ -191,12 +192,13 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
                            allow_unknown=bool(params.get("allow_unknown", True)))
     except (OutsideGridError, PlanningError) as exc:
         return False, f"cannot plan: {exc}"
-    plan_id = int(ctx.blackboard.get("path_id", 0)) + 1
+    plan_id = int(ctx.blackboard.get(keys.PATH_ID, 0)) + 1
     if not result.ok:
         msg = plan_to_msg(result, pose[:2], goal, ctx.now_ns, plan_id=plan_id, trigger=trigger)
         ctx.publish_path(msg)
         return False, f"no path to ({goal[0]:.2f}, {goal[1]:.2f}): {result.reason}"
-    old = ctx.blackboard.get("path")
+    # Only a replan that may keep its path looks at the old one (plan does not read `path`).
+    old = ctx.blackboard.get(keys.PATH) if keep_unless_shorter_by_m is not None else None
     if keep_unless_shorter_by_m is not None and old is not None and not path_blocked(ctx, grid, old, params, pose):
         old_left = remaining_length_m(pose, old)
         if result.length_m > old_left - keep_unless_shorter_by_m:
@@ -205,8 +207,8 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
     path_xy = np.array(result.path_xy, dtype=float)
     if not result.goal_snapped:  # end exactly on the goal, not on its cell's centre
         path_xy[-1] = goal
-    ctx.blackboard.set("path", path_xy)
-    ctx.blackboard.set("path_id", plan_id)
+    ctx.blackboard.set(keys.PATH, path_xy)
+    ctx.blackboard.set(keys.PATH_ID, plan_id)
     if plan_id > 1:
         ctx.counters["replans"] += 1
     adopted = replace(result, path_xy=path_xy)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from py_trees.common import Status
 
+from skills import keys
 from skills.base import Skill
 from skills.params import ALLOW_UNKNOWN, COSTMAP_PARAMS, PLANNER, goal_param
 from skills.planning_step import path_blocked, plan_once, distance_to_path
@@ -25,6 +26,8 @@ SPEC = register_skill(
     ],
     doc="Policy around plan: plans every period_s, and at once when the path is blocked in a new grid or "
         "the robot strays from it; RUNNING while it keeps the path current, FAILURE when no path exists.",
+    reads=(keys.GOAL, keys.PATH, keys.PATH_ID, keys.MARKED_OBSTACLES),
+    writes=(keys.PATH, keys.PATH_ID, keys.REPLAN_REASON),
 )
 
 
@@ -32,8 +35,8 @@ SPEC = register_skill(
 class Replan(Skill):
     """The policy around planning (runs beside follow_carrot).
 
-    Reads: pose, grid, blackboard `goal`, `path`. Writes: blackboard `path`, `path_id`, `replan_reason`;
-    publishes `plan/path`.
+    Reads: pose, grid, the goal, the current path. Writes: the path and why it planned; publishes
+    `plan/path`. Blackboard keys: SPEC.reads / SPEC.writes, enforced.
     Plans when `period_s` has passed, at once when a new grid blocks the current path, when the robot is
     farther than `stray_distance_m` from it, or when the goal changed. A new path replaces the old one
     only if it is shorter by `margin_m` (or the old one is blocked). RUNNING while it keeps the path
@@ -50,7 +53,7 @@ class Replan(Skill):
         goal = self.point("goal")
         grid = ctx.inputs.grid
         pose = ctx.inputs.robot_xy_yaw()
-        path = ctx.blackboard.get("path")
+        path = ctx.blackboard.get(keys.PATH)
         trigger = None
         if path is None:
             trigger = "initial"
@@ -71,6 +74,6 @@ class Replan(Skill):
         force = trigger != "period"
         ok, text = plan_once(ctx, goal, self.params, trigger=trigger,
                              keep_unless_shorter_by_m=None if force else self.params["margin_m"])
-        ctx.blackboard.set("replan_reason", trigger)
+        ctx.blackboard.set(keys.REPLAN_REASON, trigger)
         self.say(f"{trigger}: {text}")
         return Status.RUNNING if ok else Status.FAILURE

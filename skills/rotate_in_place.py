@@ -7,7 +7,8 @@ import math
 import numpy as np
 from py_trees.common import Status
 
-from bus.geometry import wrap_angle
+from common.geometry import wrap_angle
+from skills import keys
 from skills.base import Skill
 from skills.control.path import Polyline
 from skills.params import MAX_YAW_RATE_DPS
@@ -30,6 +31,8 @@ SPEC = register_skill(
     doc="Turn on the spot (the footprint does not move) by an angle or until facing the path or the goal; "
         "needs tracking (never turns blind). SUCCESS when turned; FAILURE when tracking is lost, there is "
         "nothing to face, or the turn takes twice as long as it should.",
+    reads=(keys.PATH, keys.GOAL),
+    writes=(),
 )
 
 _FACE_AHEAD_M = 0.5
@@ -39,7 +42,7 @@ _FACE_AHEAD_M = 0.5
 class RotateInPlace(Skill):
     """Turn on the spot; the camera looks where the robot will drive or finds features again.
 
-    Reads: pose, tracking, blackboard `path` or `goal`. Writes: `cmd/auto` (zero speed, yaw rate).
+    Reads: pose, tracking, the path or the goal (SPEC.reads). Writes: `cmd/auto` (zero speed, yaw rate).
     SUCCESS once turned (within `tolerance_deg`); FAILURE without tracking (zero at once), without a
     path/goal to face, or after twice the expected time. RUNNING while turning. Halted: zero command.
     """
@@ -87,7 +90,7 @@ class RotateInPlace(Skill):
         if towards == "goal":
             point = self.ctx.goal()
         else:
-            path = self.ctx.blackboard.get("path")
+            path = self.ctx.blackboard.get(keys.PATH)
             if path is None or len(path) < 2:
                 return None
             line = Polyline(np.asarray(path, dtype=float))

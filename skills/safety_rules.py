@@ -3,10 +3,13 @@
 Rules (docs/architecture.md, Safety; docs/navigation.md):
 - never above 0.25 m/s or 30 deg/s;
 - no motion while tracking is not OK/relocalised, on a pose older than 0.3 s, or after the mission ended;
-- **the one exception**: while tracking is lost the robot may retrace the trail it just drove, in
-  reverse (speed < 0, never a turn on the spot), at most 0.10 m/s and 15 deg/s, for at most 0.5 m per
-  loss, and only while the motor board reports measured motion (wheel odometry). Without odometry the
-  robot stays at zero.
+- **the one exception**: while it is blind (tracking lost, or no pose younger than 0.3 s) the robot
+  may retrace the trail it just drove, in reverse (speed < 0, never a turn on the spot), at most
+  0.10 m/s and 15 deg/s, for at most 0.5 m per loss, and only while the motor board reports measured
+  motion (wheel odometry). Without odometry the robot stays at zero.
+
+A command is judged at its own stamp (the arbiter's clock when it sent it), so a recorder that
+received it late behind a stalled link does not turn a safe command into a violation.
 
 :class:`SafetyAuditor` is fed messages in bus order (live in `sk8o sim`, or from a recording) and lists
 every `cmd/motors` message that breaks a rule. The `back_up` skill is written to these numbers.
@@ -18,9 +21,8 @@ import math
 from dataclasses import dataclass, field
 
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 
-MAX_SPEED_MPS = 0.25
-MAX_YAW_RATE_RPS = math.radians(30.0)
 STALE_POSE_S = 0.3
 RETRACE_MAX_SPEED_MPS = 0.10
 RETRACE_MAX_YAW_RATE_RPS = math.radians(15.0)
@@ -48,8 +50,6 @@ class SafetyAuditor:
     def offer(self, topic: str, msg, log_time_ns: int) -> None:
         if topic == "slam/tracking":
             self._tracking = msg.state
-            if msg.state in GOOD_TRACKING:
-                self.retraced_m = 0.0
         elif topic == "slam/pose":
             self._pose_stamp_ns = msg.timestamp.ToNanoseconds()
         elif topic == "executive/status":
@@ -60,10 +60,21 @@ class SafetyAuditor:
         elif topic == "cmd/motors":
             self._motors(msg, log_time_ns)
 
-    def _motors(self, msg, now_ns: int) -> None:
-        t = now_ns / 1e9
+    def _tracked(self, now_ns: int) -> bool:
+        """Tracking good and the pose fresh: the condition for driving on sight."""
+        return (self._tracking in GOOD_TRACKING and self._pose_stamp_ns is not None
+                and now_ns - self._pose_stamp_ns <= STALE_POSE_S * 1e9)
+
+    def _motors(self, msg, log_time_ns: int) -> None:
+        # Judged at the moment the arbiter sent it (its stamp), not when a recorder behind a stalled
+        # link happened to receive it; a command without a stamp is judged at its log time.
+        now_ns = msg.timestamp.ToNanoseconds() if msg.HasField("timestamp") else log_time_ns
+        t = log_time_ns / 1e9
         speed, yaw_rate = msg.speed_mps, msg.yaw_rate_rps
-        if self._last_motor_ns is not None and self._tracking not in GOOD_TRACKING:
+        tracked = self._tracked(now_ns)
+        if tracked:
+            self.retraced_m = 0.0
+        elif self._last_motor_ns is not None:
             dt_s = min(max((now_ns - self._last_motor_ns) / 1e9, 0.0), 0.2)
             self.retraced_m += abs(self._last_motor[0]) * dt_s
         self._last_motor_ns, self._last_motor = now_ns, (speed, yaw_rate)
@@ -77,14 +88,16 @@ class SafetyAuditor:
             return
         if self._mission_state in TERMINAL:
             out.append(f"t={t:.2f}: moving after the mission ended")
-        if self._tracking in GOOD_TRACKING:
-            if self._pose_stamp_ns is None or now_ns - self._pose_stamp_ns > STALE_POSE_S * 1e9:
-                out.append(f"t={t:.2f}: moving on a pose older than {STALE_POSE_S} s")
+        if tracked:
             return
+        # Blind (tracking lost, or "ok" without a fresh pose): only the retrace exception.
         problem = self._retrace_problem(speed, yaw_rate, now_ns)
         if problem:
-            state = "none" if self._tracking is None else m.TrackingStatus.State.Name(self._tracking).lower()
-            out.append(f"t={t:.2f}: moving while tracking is {state} ({problem})")
+            if self._tracking in GOOD_TRACKING:
+                out.append(f"t={t:.2f}: moving on a pose older than {STALE_POSE_S} s ({problem})")
+            else:
+                state = "none" if self._tracking is None else m.TrackingStatus.State.Name(self._tracking).lower()
+                out.append(f"t={t:.2f}: moving while tracking is {state} ({problem})")
 
     def _retrace_problem(self, speed: float, yaw_rate: float, now_ns: int) -> str:
         """Why this command is not an allowed blind retrace ("" when it is)."""
@@ -101,11 +114,13 @@ class SafetyAuditor:
 
 def audit_recording(path) -> list[str]:
     """Every `cmd/motors` message of a recording that breaks a rule, in recording order."""
-    from bus.recording import read_messages
+    from common.recording import read_messages
 
     auditor = SafetyAuditor()
     for rec in read_messages(path, topics=list(AUDITED_TOPICS)):
-        auditor.offer(rec.topic, rec.decode(), rec.log_time_ns)
+        msg = rec.try_decode()
+        if msg is not None:  # bytes that do not parse were never a command or a pose anyone acted on
+            auditor.offer(rec.topic, msg, rec.log_time_ns)
     return auditor.violations
 
 

@@ -7,6 +7,7 @@ from typing import Any
 
 from py_trees.common import Status
 
+from skills import keys
 from skills.base import Skill
 from skills.params import goal_param
 from skills.spec import Param, behaviour_for, register_skill
@@ -35,12 +36,14 @@ SPEC = register_skill(
     ],
     check=check_set_goal,
     doc="Write the goal (or waypoints[index]) to the blackboard goal; SUCCESS at once.",
+    reads=(keys.GOAL,),
+    writes=(keys.GOAL, keys.PATH),
 )
 
 
 @behaviour_for("set_goal")
 class SetGoal(Skill):
-    """Writes blackboard `goal` (x, y) in metres; clears `path` so the next plan is fresh. SUCCESS."""
+    """Writes the goal (x, y) in metres; clears the path so the next plan is fresh (SPEC.writes). SUCCESS."""
 
     def update(self) -> Status:
         point = self.params.get("goal")
@@ -48,7 +51,7 @@ class SetGoal(Skill):
             point = self.params["waypoints"][self.params["index"]]
         goal = (float(point["x"]), float(point["y"]))
         if self.ctx.goal() != goal:
-            self.ctx.blackboard.set("goal", goal)
-            self.ctx.blackboard.delete("path")
+            self.ctx.blackboard.set(keys.GOAL, goal)
+            self.ctx.blackboard.delete(keys.PATH)
         self.say(f"goal ({goal[0]:.2f}, {goal[1]:.2f}) m")
         return Status.SUCCESS

@@ -1,8 +1,10 @@
 """Skill parameter declarations and the skill registry.
 
 A skill's parameters are declared once, here in data, so that the mission validator, the JSON Schema
-generator and `sk8o show` all read the same declaration. The py_trees behaviour class is attached to its
-spec by name later (`attach_behaviour`), so a spec can exist before, and independently of, its class.
+generator and `sk8o show` all read the same declaration. So are its blackboard ports: the keys it reads
+and writes (`reads=`, `writes=`, names from skills.keys), which the blackboard enforces while the skill
+runs (skills.context.Blackboard). The py_trees behaviour class is attached to its spec by name later
+(`attach_behaviour`), so a spec can exist before, and independently of, its class.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from skills.goal_range import goal_problem
+from skills.keys import KEYS
 
 __all__ = [
     "PARAM_TYPES",
@@ -229,6 +232,9 @@ class SkillSpec:
 
     category: "action" (does something, may stay RUNNING), "condition" (answers a question at once),
     "guard" (a condition that may only wrap a driving branch in `guard`/`while`).
+    reads, writes: the blackboard keys (skills.keys) the skill may read and may write or delete; () when
+    none, None when not declared (then the blackboard refuses the skill every key). Writing does not imply
+    reading: a skill that updates a key (reads it, then writes it) declares it in both.
     `behaviour` is the py_trees class that implements the skill, attached later by `attach_behaviour`.
     """
 
@@ -238,6 +244,8 @@ class SkillSpec:
     category: str = "action"
     check: CheckFn | None = None
     behaviour: type | None = None
+    reads: tuple[str, ...] | None = None
+    writes: tuple[str, ...] | None = None
     _by_name: dict[str, Param] = field(init=False, repr=False, default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -249,17 +257,56 @@ class SkillSpec:
             if param.name == "name":
                 raise SpecError(f"skill {self.name!r}: 'name' is reserved for the node's display name")
             self._by_name[param.name] = param
+        self.reads = _ports(self.name, "reads", self.reads)
+        self.writes = _ports(self.name, "writes", self.writes)
 
     def param(self, name: str) -> Param | None:
         """The declared parameter called `name`, or None."""
         return self._by_name.get(name)
 
+    @property
+    def declares_ports(self) -> bool:
+        """True when the skill says which blackboard keys it reads and writes (even none)."""
+        return self.reads is not None and self.writes is not None
+
+    def ports_text(self) -> str:
+        """The ports as one short line: `reads goal, path; writes path`, as show, schema and docs print them."""
+        if not self.declares_ports:
+            return "blackboard ports not declared"
+        reads = ", ".join(self.reads or ()) or "nothing"
+        writes = ", ".join(self.writes or ()) or "nothing"
+        return f"reads {reads}; writes {writes}"
+
     def attach(self, cls: type) -> type:
-        """Attach the behaviour class; returns it so this can be used as a class decorator."""
+        """Attach the behaviour class; returns it so this can be used as a class decorator.
+
+        The class learns its spec (`cls.skill_spec`), so every instance knows its blackboard ports.
+        """
         if self.behaviour is not None and self.behaviour is not cls:
             raise SpecError(f"skill {self.name!r} already has behaviour {self.behaviour.__qualname__}")
+        other = cls.__dict__.get("skill_spec")
+        if other is not None and other is not self:
+            raise SpecError(f"{cls.__qualname__} already implements skill {other.name!r}, not also {self.name!r}")
         self.behaviour = cls
+        cls.skill_spec = self  # type: ignore[attr-defined]
         return cls
+
+
+def _ports(skill: str, which: str, keys: Sequence[str] | None) -> tuple[str, ...] | None:
+    """Check one side of a skill's ports: known blackboard keys (skills.keys), each once."""
+    if keys is None:
+        return None
+    if isinstance(keys, str):
+        raise SpecError(f"skill {skill!r}: {which} must be a tuple of keys, not the string {keys!r} "
+                        f"(write {which}=({keys!r},))")
+    ports = tuple(keys)
+    for key in ports:
+        if key not in KEYS:
+            raise SpecError(f"skill {skill!r} {which} blackboard key {key!r}, which skills.keys does not define; "
+                            f"known keys: {', '.join(KEYS)}")
+        if ports.count(key) > 1:
+            raise SpecError(f"skill {skill!r} {which} blackboard key {key!r} twice")
+    return ports
 
 
 SKILLS: dict[str, SkillSpec] = {}
@@ -273,14 +320,23 @@ def register_skill(
     category: str = "action",
     check: CheckFn | None = None,
     behaviour: type | None = None,
+    reads: Sequence[str] | None = None,
+    writes: Sequence[str] | None = None,
 ) -> SkillSpec:
-    """Declare a skill and its parameters once; the validator, schema and `sk8o show` read it."""
+    """Declare a skill, its parameters and its blackboard ports once; the validator, schema, `sk8o show`
+    and the blackboard read it.
+
+    reads, writes: the skills.keys names the skill reads and writes (or deletes); pass () for none.
+    Left out (None), the skill may touch no key at all and the tests report it undeclared.
+    """
     if not name.isidentifier() or name != name.lower():
         raise SpecError(f"skill name {name!r} must be a lower-case identifier")
     if name in SKILLS:
         raise SpecError(f"skill {name!r} is registered twice")
     spec = SkillSpec(name=name, params=tuple(params), doc=doc, category=category, check=check,
-                     behaviour=behaviour)
+                     behaviour=None, reads=reads, writes=writes)
+    if behaviour is not None:
+        spec.attach(behaviour)
     SKILLS[name] = spec
     return spec
 

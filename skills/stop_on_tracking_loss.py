@@ -5,6 +5,7 @@ from __future__ import annotations
 from py_trees.common import Status
 
 from bus_schemas import sk8o_msgs_pb2 as m
+from skills import keys
 from skills.base import Skill
 from skills.spec import Param, behaviour_for, register_skill
 
@@ -19,6 +20,8 @@ SPEC = register_skill(
     ],
     doc="Guard: tracking lost or pose stale -> zero command at once, wait up to relocalise_timeout_s for "
         "relocalisation, then resume or fail with the reason.",
+    reads=(),
+    writes=(keys.TRACKING_LOST,),
 )
 
 
@@ -29,7 +32,7 @@ _GOOD = (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED)
 class StopOnTrackingLoss(Skill):
     """Guard condition: tracking OK and pose fresh.
 
-    Reads: `slam/tracking`, the pose's stamp. Writes: blackboard `tracking_lost`.
+    Reads: `slam/tracking`, the pose's stamp. Writes: whether tracking is lost (SPEC.writes, enforced).
     SUCCESS while tracking is OK/relocalised and the pose is younger than `stale_after_s`; RUNNING
     (guarded branch halted: zero command in the same tick) while lost, for up to
     `relocalise_timeout_s`; FAILURE after that, with the reason. Halted: nothing to undo.
@@ -52,14 +55,14 @@ class StopOnTrackingLoss(Skill):
         if problem is None:
             if self._lost_since_ns is not None:
                 self._lost_since_ns = None
-                self.ctx.blackboard.set("tracking_lost", False)
+                self.ctx.blackboard.set(keys.TRACKING_LOST, False)
             self.say("tracking ok")
             return Status.SUCCESS
         now = self.ctx.now_ns
         if self._lost_since_ns is None:
             self._lost_since_ns = now
             self.ctx.counters["tracking_stops"] += 1
-            self.ctx.blackboard.set("tracking_lost", True)
+            self.ctx.blackboard.set(keys.TRACKING_LOST, True)
         waited_s = (now - self._lost_since_ns) / 1e9
         if waited_s >= self.params["relocalise_timeout_s"]:
             self.say(f"{problem}: not relocalised within {self.params['relocalise_timeout_s']:.1f} s")

@@ -12,6 +12,8 @@ SPEC = register_skill(
     params=[Param("duration_s", "float", unit="s", required=True, min=0.0, max=3600.0,
                   doc="how long to stay RUNNING")],
     doc="Stay RUNNING for duration_s on the node clock, then SUCCESS; sends no command.",
+    reads=(),
+    writes=(),
 )
 
 

@@ -1,32 +1,18 @@
-"""Mission errors that point at a place in a file and say what would be right there."""
+"""Mission errors that point at a place in a file and say what would be right there.
+
+`nearest`, the "did you mean" suggestion, is common.yamlpos's (shared with worlds and the robot config).
+"""
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
+
+from common.yamlpos import nearest
 
 __all__ = ["MissionError", "MissionErrors", "nearest", "listing", "clip"]
 
-_MAX_NAME = 100
-"""Longer words are not misspelt names; comparing them costs time quadratic in their length."""
-_MAX_CANDIDATES = 100
-"""Names compared per suggestion: a file with thousands of names must not make each error cost seconds."""
 _MAX_LISTED = 20
 """Names listed in an `expected:` line before it says how many there are in all."""
-
-
-def nearest(word: str, candidates: Iterable[str]) -> str | None:
-    """The closest valid name to a typo (difflib ratio >= 0.6), for "did you mean ...?".
-
-    Of many candidates only the _MAX_CANDIDATES closest in length are compared.
-    """
-    if len(word) > _MAX_NAME:
-        return None
-    names = sorted({name for name in candidates if len(name) <= _MAX_NAME})
-    if len(names) > _MAX_CANDIDATES:
-        names = sorted(names, key=lambda name: abs(len(name) - len(word)))[:_MAX_CANDIDATES]
-    matches = difflib.get_close_matches(word, names, n=1, cutoff=0.6)
-    return matches[0] if matches else None
 
 
 def clip(text: str, limit: int = 60) -> str:

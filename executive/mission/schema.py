@@ -81,9 +81,16 @@ def _node_schema(name: str, body: dict[str, Any], doc: str, allow_null: bool,
 
 
 def _skill_def(spec: SkillSpec) -> dict[str, Any]:
-    body = _body_schema(spec.params, (), spec.doc)
+    """A skill's node: its parameters, and its blackboard ports as annotations (x-reads, x-writes) and in
+    the description an editor shows on hover."""
+    doc = f"{spec.doc} Blackboard: {spec.ports_text()}."
+    body = _body_schema(spec.params, (), doc)
     allow_null = not any(param.required for param in spec.params)
-    return _node_schema(spec.name, body, f"{spec.category}: {spec.doc}", allow_null, allow_list=False)
+    node = _node_schema(spec.name, body, f"{spec.category}: {doc}", allow_null, allow_list=False)
+    if spec.declares_ports:
+        node["x-reads"] = list(spec.reads or ())
+        node["x-writes"] = list(spec.writes or ())
+    return node
 
 
 def _kind_def(kind: KindSpec) -> dict[str, Any]:

@@ -21,6 +21,7 @@ from ruamel.yaml.error import MarkedYAMLError, YAMLError
 from ruamel.yaml.events import AliasEvent
 from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
+from common.yamlpos import mark_position
 from executive.mission.errors import MissionError, clip
 from executive.mission.limits import MAX_DEPTH, MAX_ERRORS, MAX_FILE_BYTES, MAX_SCALAR_CHARS, MAX_VALUES, kib
 
@@ -80,8 +81,7 @@ def plain(value: YValue) -> Any:
 
 
 def _pos(file: str, node: Node) -> Pos:
-    mark = node.start_mark
-    return Pos(file, mark.line + 1, mark.column + 1)
+    return Pos(file, *mark_position(node.start_mark))
 
 
 class _Refused(Exception):
@@ -301,12 +301,12 @@ def read_yaml(text: str, file: str) -> tuple[YValue | None, list[MissionError]]:
     try:
         nodes = list(yaml.compose_all(io.StringIO(text)))
     except _Refused as exc:
-        return None, [MissionError(file, exc.mark.line + 1, exc.mark.column + 1, exc.message)]
+        return None, [MissionError(file, *mark_position(exc.mark), exc.message)]
     except RecursionError:  # defensive: _BoundedComposer stops nesting long before
         return None, [MissionError(file, 1, 1, "the document is nested too deeply to read")]
     except MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        line, column = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+        line, column = mark_position(mark)
         problem = exc.problem or "invalid YAML"
         context = ""
         if exc.context:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bus.gridmap import GridGeometry
+from common.gridmap import GridGeometry
 from perception.pointcloud import RayTable
 
 

@@ -1,7 +1,7 @@
 """Occupancy grids that integrate :class:`~perception.mapping.binning.FrameBins`.
 
 Both grids publish the same way: ``log_odds()`` returns float32 in the bus encoding of
-``bus.gridmap`` (positive = occupied, negative = free, 0 = unknown).
+``common.gridmap`` (positive = occupied, negative = free, 0 = unknown).
 
 Origin handling: the grids **grow**. When the camera's reach would leave the grid, the grid is
 extended on that side by whole steps of ``grow_step_m`` (default 5 m), keeping every cell it
@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from perception.mapping.binning import FrameBins, suppress_range_smear
 from perception.mapping.raycast import cast_free, select_rays
 

@@ -12,8 +12,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bus.camera import Intrinsics, RgbdFrame
-from bus.gridmap import GridGeometry
+from common.camera import Intrinsics, RgbdFrame
+from common.gridmap import GridGeometry
 from perception.depth_filter import remove_speckles
 from perception.floor import FloorEstimate
 from perception.mapping.binning import BandConfig, bin_projected, project_depth
@@ -84,7 +84,7 @@ class Mapper:
         return self.grid.geometry
 
     def log_odds(self) -> np.ndarray:
-        """float32 grid in the bus encoding (bus.gridmap), whichever method is in use."""
+        """float32 grid in the bus encoding (common.gridmap), whichever method is in use."""
         return self.grid.log_odds()
 
     def T_map_camera_from_world(self, T_world_camera: np.ndarray) -> np.ndarray:

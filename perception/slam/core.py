@@ -1,9 +1,10 @@
-"""What the perception node publishes on ``slam/pose`` and ``slam/tracking``, with no bus in sight.
+"""The SLAM tracker behind ``slam/pose`` and ``slam/tracking``, with no bus in sight.
 
 ``SlamCore.process(frame)`` runs the chosen tracker on one RGB-D frame and returns the pose in
 the floor-aligned map frame, the 2-D robot pose, the yaw/pitch/roll rates and the tracking state
 with its reason. Every failure inside the tracker becomes ``lost`` (the robot stops) with the
-error text as the reason; nothing is raised to the node.
+error text as the reason; nothing is raised to the node. The messages themselves are built in
+``perception/slam/messages.py``.
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from bus.camera import Intrinsics, RgbdFrame
-from bus.geometry import R_BODY_OPTICAL, make_transform, pose2d_from_camera
+from common.camera import Intrinsics, RgbdFrame
+from common.geometry import R_BODY_OPTICAL, make_transform, pose2d_from_camera
 from perception.slam.factory import make_tracker
 from perception.slam.rates import ZERO_RATES, AngularRates, RateEstimator
 from perception.slam.types import SlamInputError, TrackingState, TrackQuality, Tracker

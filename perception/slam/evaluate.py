@@ -14,7 +14,7 @@ from typing import Iterable
 
 import numpy as np
 
-from bus.geometry import invert_transform, quaternion_from_rotation, rotation_from_quaternion
+from common.geometry import invert_transform, quaternion_from_rotation, rotation_from_quaternion
 from perception.slam.types import TrackingState, TrackResult, Tracker
 
 

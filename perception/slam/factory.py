@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any, Callable
 
-from bus.camera import Intrinsics
+from common.camera import Intrinsics
 from perception.slam.types import Tracker
 
 

@@ -13,7 +13,7 @@ import cv2
 import numpy as np
 from scipy.spatial import cKDTree
 
-from bus.camera import Intrinsics
+from common.camera import Intrinsics
 
 # Bits set in every byte value: Hamming distance of packed descriptors by table look-up.
 _POPCOUNT_U8 = np.array([bin(v).count("1") for v in range(256)], dtype=np.uint8)

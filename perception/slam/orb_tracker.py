@@ -16,8 +16,8 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from bus.camera import Intrinsics
-from bus.geometry import invert_transform
+from common.camera import Intrinsics
+from common.geometry import invert_transform
 from perception.slam.features import (FrameFeatures, Matches, OrbExtractor, OrbParams,
                                       brute_force_match, guided_match)
 from perception.slam.keyframes import Keyframe, KeyframeDatabase

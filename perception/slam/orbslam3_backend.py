@@ -18,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from bus.camera import Intrinsics
-from bus.geometry import invert_transform
+from common.camera import Intrinsics
+from common.geometry import invert_transform
 from perception.slam.types import (SlamBackendUnavailable, SlamInputError, TrackingState,
                                    TrackQuality, TrackResult, validate_frame)
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from bus.geometry import invert_transform
+from common.geometry import invert_transform
 
 
 @dataclass(frozen=True)

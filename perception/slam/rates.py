@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bus.geometry import R_BODY_OPTICAL, wrap_angle, ypr_from_rotation
+from common.geometry import R_BODY_OPTICAL, wrap_angle, ypr_from_rotation
 
 
 @dataclass(frozen=True)

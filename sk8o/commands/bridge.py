@@ -26,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bus.node import Bus
-    from bus.recording import McapRecordingWriter
+    from common.recording import McapRecordingWriter
     from robot.bridge import BridgeError, LcmBridge, ScaleConfigError
     from robot.config import RobotConfig, RobotConfigError, load_robot_config
 

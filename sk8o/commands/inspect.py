@@ -27,7 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from bus.recording import RecordingError
+    from common.recording import RecordingError
     from debug.inspect import format_inspection, format_tree, inspect_recording, tree_at
 
     try:

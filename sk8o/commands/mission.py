@@ -58,8 +58,7 @@ def run(args: argparse.Namespace) -> int:
     if problem:
         print(problem, file=sys.stderr)
         return 2
-    node = Node("operator", Bus(bus_config_from_args(args)))
-    node._owns_bus = True
+    node = Node("operator", Bus(bus_config_from_args(args)), owns_bus=True)
     try:
         if args.action == "status":
             return _status(node, args.timeout)

@@ -26,6 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     for name, what in NODES.items():
         k = kinds.add_parser(name, help=what, description=what)
         add_bus_arguments(k)
+        k.add_argument("--clock-offset", type=float, default=0.0, metavar="S",
+                       help="run this node's clock S seconds off the machine's (fault-injection and "
+                       "multi-machine tests)")
         k.set_defaults(func=globals()[f"_run_{name}"])
         if name == "executive":
             k.add_argument("mission", help="mission YAML file")
@@ -55,6 +58,20 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 
+def _clock(args: argparse.Namespace):
+    """The node's clock: None (the machine's wall clock) unless --clock-offset asks for another."""
+    import math
+
+    offset = getattr(args, "clock_offset", 0.0)
+    if not math.isfinite(offset):
+        raise SystemExit(f"sk8o node {args.node}: --clock-offset must be a finite number of seconds")
+    if offset == 0.0:
+        return None
+    from common.clock import OffsetWallClock
+
+    return OffsetWallClock(offset)
+
+
 def _run_executive(args: argparse.Namespace) -> int:
     from bus import Bus
     from executive.mission import MissionErrors, load_mission
@@ -65,9 +82,8 @@ def _run_executive(args: argparse.Namespace) -> int:
     except MissionErrors as exc:
         for e in exc.errors:
             print(e, file=sys.stderr)
-        return 1
-    node = ExecutiveNode(mission, Bus(bus_config_from_args(args)), rate_hz=args.rate)
-    node._owns_bus = True
+        return 2
+    node = ExecutiveNode(mission, Bus(bus_config_from_args(args)), _clock(args), rate_hz=args.rate, owns_bus=True)
     node.start()
     node.spin()
     return 0
@@ -77,27 +93,32 @@ def _run_perception(args: argparse.Namespace) -> int:
     from perception.node import PerceptionConfig, run_perception_node
 
     run_perception_node(bus_config_from_args(args), PerceptionConfig(
-        pose_topic=args.pose_topic, integrate_every=args.integrate_every, publish_period_s=args.grid_period))
+        pose_topic=args.pose_topic, integrate_every=args.integrate_every, publish_period_s=args.grid_period),
+        clock=_clock(args))
     return 0
 
 
 def _run_slam(args: argparse.Namespace) -> int:
     from perception.slam_node import run_slam_node
 
-    return run_slam_node(bus_config_from_args(args), backend=args.backend)
+    return run_slam_node(bus_config_from_args(args), backend=args.backend, clock=_clock(args))
 
 
 def _run_arbiter(args: argparse.Namespace) -> int:
     from bus import Bus
     from robot.arbiter import run
 
-    run(Bus(bus_config_from_args(args)))
+    run(Bus(bus_config_from_args(args)), _clock(args))
     return 0
 
 
 def _run_bridge(args: argparse.Namespace) -> int:
     from sk8o.commands.bridge import run
 
+    if _clock(args) is not None:
+        print("sk8o node bridge: --clock-offset is not supported by the bridge (it runs on the machine's "
+              "clock)", file=sys.stderr)
+        return 2
     return run(args)
 
 
@@ -105,5 +126,10 @@ def _run_sim(args: argparse.Namespace) -> int:
     from bus import Bus
     from sim.node import serve
 
+    clock = _clock(args)
+    if clock is not None and args.lockstep:
+        print("sk8o node sim: --clock-offset needs real time (a lockstep sim runs its own simulated clock)",
+              file=sys.stderr)
+        return 2
     return serve(args.world, Bus(bus_config_from_args(args)), mode="lockstep" if args.lockstep else "realtime", seed=args.seed,
-                 width=args.width, height=args.height)
+                 width=args.width, height=args.height, clock=clock)

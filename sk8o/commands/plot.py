@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from bus.recording import RecordingError
+    from common.recording import RecordingError
     from debug.plot import NothingToPlotError, plot_recording, video_recording
 
     if args.video_speed <= 0:
@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _costmap(args: argparse.Namespace) -> int:
-    from bus.recording import RecordingError
+    from common.recording import RecordingError
     from debug.costmap_picture import NoCostmapError, draw_costmap_at
 
     if args.costmap_at < 0 or not 1.0 <= args.window <= 100.0:

@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _write_sim(args: argparse.Namespace) -> int:
     """Simulator frames along a slow turn from the world's start pose, as a RealSense recording."""
-    from bus.camera import D455_640x480
+    from common.camera import D455_640x480
     from robot.realsense_recording import write_recording
     from sim.render import Renderer
     from sim.render_view import camera_pose_at

@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _recover(args: argparse.Namespace) -> int:
-    from bus.recording import RecordingError, recover
+    from common.recording import RecordingError, recover
 
     if args.output is None:
         print("sk8o record --recover BROKEN.mcap needs -o FIXED.mcap", file=sys.stderr)
@@ -56,6 +56,6 @@ def _recover(args: argparse.Namespace) -> int:
         counts = recover(args.recover, args.output)
     except RecordingError as exc:
         print(f"sk8o record --recover: {exc}", file=sys.stderr)
-        return 1
+        return 2
     print(f"recovered {counts['messages']} messages on {counts['channels']} channels -> {args.output}")
     return 0

@@ -62,7 +62,7 @@ def _keyboard(replayer, done: threading.Event) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bus import Bus, Node
-    from bus.clock import ReplayClock
+    from common.clock import ReplayClock
     from bus.node import install_signal_handlers
     from bus.replay import ReplayError, ReplayOptions, Replayer
 

@@ -26,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from bus.recording import RecordingError
+    from common.recording import RecordingError
     from debug.rerun import format_report, rerun_recording
     from executive.mission import MissionErrors
 

@@ -29,7 +29,7 @@ def run(args: argparse.Namespace) -> int:
             current = Path(args.check).read_text(encoding="utf-8")
         except OSError as exc:
             print(f"sk8o schema: cannot read {args.check}: {exc}", file=sys.stderr)
-            return 1
+            return 2
         if current != text:
             print(f"{args.check} is out of date; regenerate it with: sk8o schema -o {args.check}",
                   file=sys.stderr)

@@ -26,12 +26,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """0 on success, 1 when the mission has errors, 2 when the PNG could not be drawn."""
+    """0 on success; 2 when the mission cannot be shown (it has errors) or the PNG cannot be drawn."""
     try:
         mission = load_mission(args.file, args.overrides)
     except MissionErrors as errors:
         print(errors, file=sys.stderr)
-        return 1
+        return 2
     sys.stdout.write(render_tree(mission, show_lines=args.lines))
     dot_text = to_dot(mission)
     if args.dot:

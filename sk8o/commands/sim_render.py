@@ -34,7 +34,7 @@ def parse_pose(text: str) -> tuple[float, float, float]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from bus.camera import D455_640x480
+    from common.camera import D455_640x480
     from sim.render_view import render_view_png
     from sim.world import WorldError, load_world
 

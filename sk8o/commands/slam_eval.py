@@ -44,7 +44,7 @@ def sim_frames(world_name: str, profile: str, width: int = 640, seed: int = 0,
                max_frames: int | None = None, blank: tuple[float, float] | None = None,
                motion_blur: bool = True) -> list[Frame]:
     """Frames of a simulated drive; ``blank`` = (start s, duration s) covers the camera (black, no depth)."""
-    from bus.camera import D455_640x480
+    from common.camera import D455_640x480
     from sim.profiles import PROFILES, generate_sequence
     from sim.world import load_world
 
@@ -67,9 +67,9 @@ def sim_frames(world_name: str, profile: str, width: int = 640, seed: int = 0,
 
 def mcap_frames(path: str | Path) -> tuple[list[Frame], Any]:
     """Frames of a recording, each paired with the latest ``sim/truth`` at or before it."""
-    from bus.camera import frame_from_msg
-    from bus.geometry import transform_from_msg
-    from bus.recording import read_messages
+    from common.camera import frame_from_msg
+    from common.geometry import transform_from_msg
+    from common.recording import read_messages
 
     truths: list[tuple[int, np.ndarray]] = []
     images: list[tuple[int, Any]] = []
@@ -98,7 +98,7 @@ def mcap_frames(path: str | Path) -> tuple[list[Frame], Any]:
 def load_sequence(text: str, width: int = 640, seed: int = 0, max_frames: int | None = None,
                   blank: tuple[float, float] | None = None) -> tuple[list[Frame], Any, str]:
     """Frames, intrinsics and a file-name-safe label for ``WORLD:PROFILE`` or ``file.mcap``."""
-    from bus.camera import D455_640x480
+    from common.camera import D455_640x480
 
     if text.endswith(".mcap"):
         frames, intrinsics = mcap_frames(text)

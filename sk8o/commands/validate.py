@@ -38,10 +38,15 @@ def _expand(paths: list[str]) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Validate each file; 0 when all are valid, 1 when any has an error."""
+    """Validate each file; 0 when all are valid, 1 when any has an error, 2 when a file is missing."""
     failed = 0
     total = 0
     args.files = _expand(args.files)
+    missing = [f for f in args.files if not Path(f).exists()]
+    if missing:
+        for f in missing:
+            print(f"sk8o validate: {f}: no such file", file=sys.stderr)
+        return 2
     for file in args.files:
         errors = validate_file(file, args.overrides)
         for error in errors:

@@ -31,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
     import threading
 
     from bus.node import install_signal_handlers
-    from bus.recording import RecordingError
+    from common.recording import RecordingError
     from debug.view import FoxgloveView, serve_live
 
     stop = threading.Event()

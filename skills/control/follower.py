@@ -32,7 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bus.geometry import wrap_angle
+from common.geometry import wrap_angle
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from skills.control.free_space import FootprintCheck, FreeAhead
 from skills.control.path import PathError, Polyline
 
@@ -49,8 +50,8 @@ class FollowerParams:
 
     law: str = "thesis"
     lookahead_m: float = 0.5
-    max_speed_mps: float = 0.25
-    max_yaw_rate_rps: float = math.radians(30.0)
+    max_speed_mps: float = MAX_SPEED_MPS
+    max_yaw_rate_rps: float = MAX_YAW_RATE_RPS
     # Thesis law: yaw rate = gain x heading error. 2 v_max / L makes it match the pure-pursuit
     # arc at full speed for small errors.
     heading_gain_per_s: float = 1.0

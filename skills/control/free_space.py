@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bus.gridmap import FREE
+from common.gridmap import FREE
 from skills.control.path import Polyline
 
 if TYPE_CHECKING:  # the costmap is the planning library's; only its arrays are read here

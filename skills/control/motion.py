@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bus.geometry import wrap_angle
+from common.geometry import wrap_angle
 
 MAX_ODOMETRY_STEP_S = 0.2  # a gap in the motor board's reports is not integrated as motion
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from bus.gridmap import OCCUPIED, UNKNOWN, GridGeometry, classify
+from common.gridmap import OCCUPIED, UNKNOWN, GridGeometry, classify
 from skills.planning.result import PlanningError
 
 ROBOT_RADIUS_M = 0.16

@@ -1,7 +1,7 @@
 """Obstacle inflation and clearance cost for the planner.
 
-The mapping node has its own inflation for what it publishes; the planner must not import
-perception, so it grows obstacles itself from the log-odds grid it receives. The thesis grows
+Perception publishes the grid un-inflated; the planner grows obstacles itself from the log-odds
+grid it receives. The thesis grows
 every occupied cell to a 5 x 5 block (2 cells each side, 20 cm at 10 cm cells) for the 32 cm
 robot: that is ``inflate(occupied, 2)`` with the default square shape.
 """

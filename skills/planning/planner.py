@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 from scipy import ndimage
 
-from bus.gridmap import FREE, OCCUPIED, GridGeometry, classify
+from common.gridmap import FREE, OCCUPIED, GridGeometry, classify
 from skills.planning.inflation import clearance_cost, inflate
 from skills.planning.result import (PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PASS_THROUGH_INFERRED, PlanningError,
                                     PlanResult)
@@ -81,7 +81,7 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
     The search tries known-free cells first (``use_known_free``), then every cell that is not an
     obstacle (``allow_unknown``). A start or goal inside that region moves to the nearest
     free cell within ``snap_tolerance_m`` or the request fails with that reason. A point outside
-    the grid raises :class:`bus.gridmap.OutsideGridError`. ``planner`` is "bfs" (thesis, fewest
+    the grid raises :class:`common.gridmap.OutsideGridError`. ``planner`` is "bfs" (thesis, fewest
     moves) or "astar" (octile length plus clearance cost). ``path_xy`` holds the pruned
     waypoints (cell centres); ``cells`` the full cell path. ``avoid`` (the unseen shadows of a
     :class:`skills.planning.costmap.Costmap`) is kept out of when a route exists without it; A*

@@ -13,7 +13,7 @@ import numpy as np
 from scipy.sparse import csr_array
 from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
-from bus.gridmap import OutsideGridError
+from common.gridmap import OutsideGridError
 from skills.planning.graph import STEP_CELLS, GridGraph, build_grid_graph, walk_predecessors
 from skills.planning.result import (PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PASS_NOT_OBSTACLE,
                                     PASS_THROUGH_INFERRED, PlanningError, PlanResult)

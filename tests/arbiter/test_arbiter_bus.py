@@ -5,7 +5,7 @@ import queue
 import pytest
 
 from bus import Bus, Node, SimClock
-from bus.clock import nanoseconds
+from common.clock import nanoseconds
 from bus_schemas import sk8o_msgs_pb2 as m
 from robot.arbiter import INPUTS, ArbiterLimits, ArbiterNode, Mode
 

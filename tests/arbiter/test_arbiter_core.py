@@ -120,7 +120,7 @@ def test_autonomy_needs_a_live_pose_source_and_zeroes_within_its_timeout():
     arb.on_auto(VelocityRef(0.2, 0.1), 0)
     out = arb.output(0)
     assert (out.speed_mps, out.mode, out.reason) == (0.0, Mode.ZERO, "no pose from SLAM yet")
-    arb.on_pose_source(0, tracked=True)
+    arb.on_pose(0, stamp_ns=0)
     assert arb.output(10 * MS).mode == Mode.AUTO
     for t in range(50, 400, 50):  # autonomy keeps commanding; SLAM stays silent
         arb.on_auto(VelocityRef(0.2, 0.1), t * MS)
@@ -136,10 +136,36 @@ def test_tracking_lost_clips_autonomy_to_the_blind_limits():
     from skills.safety_rules import RETRACE_MAX_SPEED_MPS, RETRACE_MAX_YAW_RATE_RPS
 
     arb = GatedArbiter()
-    arb.on_pose_source(0, tracked=False)
+    arb.on_tracking(0, good=False)
     arb.on_auto(VelocityRef(-0.2, -1.0), 0)
     out = arb.output(0)
     assert out.mode == Mode.AUTO and out.limited
     assert (out.speed_mps, out.yaw_rate_rps) == (-RETRACE_MAX_SPEED_MPS, -RETRACE_MAX_YAW_RATE_RPS)
     with pytest.raises(ArbiterError):
         GatedArbiter(pose_timeout_s=math.nan)
+
+
+def test_a_slam_that_says_ok_but_sends_no_pose_gets_only_blind_limits():
+    """A restarted SLAM not yet aligned reports OK every frame but publishes no pose (soak finding)."""
+    from skills.safety_rules import RETRACE_MAX_SPEED_MPS
+
+    arb = GatedArbiter(pose_timeout_s=0.3)
+    arb.on_pose(0, stamp_ns=0)
+    for t in range(50, 1000, 67):
+        arb.on_tracking(t * MS, good=True)  # alive, "tracking ok", no pose
+        arb.on_auto(VelocityRef(-0.2, 0.0), t * MS)
+    out = arb.output(1000 * MS)
+    assert out.mode == Mode.AUTO and "blind" in out.reason and out.speed_mps == -RETRACE_MAX_SPEED_MPS
+
+
+def test_pose_age_counts_slam_latency_like_the_executive():
+    arb = GatedArbiter(pose_timeout_s=0.3)
+    arb.on_pose(400 * MS, stamp_ns=250 * MS)  # received 150 ms after its frame
+    arb.on_auto(VelocityRef(0.2, 0.0), 540 * MS)
+    assert arb.output(550 * MS).mode == Mode.AUTO and not arb.output(550 * MS).limited
+    out = arb.output(560 * MS)  # 0.31 s after the frame, 0.16 s after receipt
+    assert "blind" in out.reason and out.speed_mps <= 0.10
+    arb.on_pose(600 * MS, stamp_ns=30_000 * MS)  # a stamp from the future does not make it younger
+    arb.on_tracking(800 * MS, good=True)
+    arb.on_auto(VelocityRef(0.2, 0.0), 940 * MS)
+    assert "blind" in arb.output(950 * MS).reason

@@ -8,7 +8,7 @@ import threading
 import zenoh
 
 from bus import Node
-from bus.clock import FUTURE_STAMP_TOLERANCE_S, WallClock, nanoseconds
+from common.clock import FUTURE_STAMP_TOLERANCE_S, WallClock, nanoseconds
 from bus.node import SKEW_WARN_S, encoding_for
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
@@ -137,7 +137,7 @@ def test_every_node_publishes_its_counters_on_diagnostics(bus_pair):
 
 def test_a_node_on_simulated_time_does_not_judge_live_stamps(bus_pair):
     """An operator's wall-clock command must reach a simulation whose clock starts at zero."""
-    from bus.clock import SimClock
+    from common.clock import SimClock
 
     a, b = bus_pair
     operator = Node("operator", a)
@@ -154,3 +154,21 @@ def test_a_node_on_simulated_time_does_not_judge_live_stamps(bus_pair):
 def test_encoding_is_the_protobuf_full_name():
     assert str(encoding_for(topic("map/grid"))) == "application/protobuf;foxglove.Grid"
     assert isinstance(encoding_for(topic("cmd/motors")), zenoh.Encoding)
+
+
+def test_one_forged_future_message_does_not_make_a_good_clock_look_skewed(bus_pair):
+    a, b = bus_pair
+    good, forger = Node("executive", a), Node("executive", a, SkewedClock(30.0))  # same name: a forgery
+    receiver = Node("arbiter", b)
+    got, done = _collect(receiver, "cmd/auto", 12)
+    pub, fake = good.publisher("cmd/auto"), forger.publisher("cmd/auto")
+    assert wait_for_match(pub) and wait_for_match(fake)
+    for i in range(12):
+        pub.publish(m.VelocityCommand(speed_mps=0.01 * i))
+        if i == 5:
+            fake.publish(m.VelocityCommand(speed_mps=9.0))
+    assert done.wait(10)
+    assert abs(receiver.skews()["executive"]) < SKEW_WARN_S
+    assert not [w for w in receiver.diagnostics().warnings if "clock skew" in w]
+    assert receiver.stats()["cmd/auto"]["future_stamp"] == 1
+    good.close(), forger.close(), receiver.close()

@@ -1,10 +1,12 @@
-"""Timers run on the node's clock; CLI placeholders say they are not there yet."""
+"""Timers run on the node's clock; the CLI's exit-status convention for misuse and missing inputs."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
 import threading
+
+import pytest
 
 from bus import Node, SimClock
 from tests.conftest import python_env
@@ -41,13 +43,15 @@ def test_sim_clock_refuses_to_go_back():
         raise AssertionError("clock went back")
 
 
-def test_placeholder_command_says_not_available_and_fails():
-    r = subprocess.run([sys.executable, "-m", "sk8o.cli", "plot", "x.mcap"], env=python_env(),
+@pytest.mark.parametrize("argv", [["plot", "x.mcap"], ["inspect", "x.mcap"], ["validate", "x.yaml"],
+                                  ["show", "x.yaml"], ["sim", "x.yaml"], ["mission", "goal", "1"]])
+def test_a_missing_input_or_misuse_is_one_line_and_exit_2(argv, tmp_path):
+    """The exit-status convention (sk8o/cli.py): 2 when the command could not do what was asked."""
+    r = subprocess.run([sys.executable, "-m", "sk8o.cli", *argv], env=python_env(), cwd=tmp_path,
                        capture_output=True, text=True, timeout=60)
-    if "not available" in r.stderr:
-        assert r.returncode == 2
-    else:  # the real command exists now: it must reject a missing file with an error, not succeed
-        assert r.returncode != 0
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr and r.stderr.strip()
+    assert not list(tmp_path.iterdir()), "nothing is left behind"
 
 
 def test_help_lists_every_command():

@@ -11,7 +11,7 @@ from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from bus import Node
-from bus.recording import read_messages
+from common.recording import read_messages
 from bus.wait import wait_for_match, wait_for_node
 from bus_schemas import sk8o_msgs_pb2 as m
 from tests.conftest import python_env
@@ -117,5 +117,5 @@ def test_recover_refuses_to_overwrite_its_input(tmp_path):
     path.write_bytes(b"")
     result = subprocess.run([sys.executable, "-m", "sk8o.cli", "record", "--recover", str(path), "-o",
                              str(path)], env=python_env(), capture_output=True, text=True, timeout=60)
-    assert result.returncode == 1
+    assert result.returncode == 2  # not done: it would overwrite its input (sk8o/cli.py convention)
     assert "new file" in result.stderr

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from skills.control import CarrotFollower, FollowerParams, Polyline
 from skills.control.free_space import FootprintCheck, free_ahead
 from skills.planning.costmap import build_costmap

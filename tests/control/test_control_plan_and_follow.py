@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from sim.dynamics import Sk8oDynamics
 from skills.control import CarrotFollower, FollowerParams
 from skills.planning import plan_path

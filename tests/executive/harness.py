@@ -8,8 +8,8 @@ import threading
 import numpy as np
 
 from bus import Node, SimClock
-from bus.geometry import quaternion_from_rotation, rotation_from_ypr
-from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, grid_to_msg
+from common.geometry import quaternion_from_rotation, rotation_from_ypr
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, grid_to_msg
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
 from executive.mission import load_mission_text

@@ -7,8 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bus.gridmap import GridGeometry, grid_to_msg, msg_to_grid
-from bus.node import Received
+from common.gridmap import GridGeometry, grid_to_msg, msg_to_grid
+from common.received import Received
 from bus_schemas import sk8o_msgs_pb2 as m
 from executive.mission import load_mission_text
 from executive.runtime import Executive, TickResult
@@ -30,6 +30,7 @@ class ScriptedRobot:
     blocked: bool = False  # pushing against something: wheels and camera see no motion
     slam_alive: bool = True  # False: no new pose or tracking message arrives (SLAM killed)
     slam_clock_ahead_s: float = 0.0  # the SLAM machine's clock runs this far ahead of the executive's
+    map_id: str = ""  # the SLAM map frame the poses are in
     now_ns: int = 1_000_000_000
     overrides: tuple[str, ...] = ()
     _seq: dict[str, int] = field(default_factory=dict)
@@ -60,7 +61,7 @@ class ScriptedRobot:
 
     def snapshot(self) -> InputSnapshot:
         slam_ns = self.now_ns + int(self.slam_clock_ahead_s * 1e9)
-        pose = m.SlamPose(frame_id="map", yaw_rad=self.yaw, source="script")
+        pose = m.SlamPose(frame_id="map", yaw_rad=self.yaw, source="script", map_id=self.map_id)
         pose.timestamp.FromNanoseconds(slam_ns)
         pose.robot.x_m, pose.robot.y_m, pose.robot.yaw_rad = self.x, self.y, self.yaw
         tracking = m.TrackingStatus(state=self.tracking, backend="script")

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from bus.gridmap import LOGODDS_MAX
+from common.gridmap import LOGODDS_MAX
 from bus_schemas import sk8o_msgs_pb2 as m
 from tests.executive.harness import ExecutiveHarness, node_status, open_room
 

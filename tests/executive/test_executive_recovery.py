@@ -252,7 +252,7 @@ tree:
 
 
 def test_clear_local_map_makes_perception_forget_the_cells_around_the_robot():
-    from perception.node import PerceptionCore
+    from perception.core import PerceptionCore
 
     robot = _robot("""
 mission: {name: clear}

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from bus.gridmap import MAX_GRID_CELLS, BadGridError, GridGeometry, grid_to_msg, msg_to_grid
+from common.gridmap import MAX_GRID_CELLS, BadGridError, GridGeometry, grid_to_msg, msg_to_grid
 from bus.wait import wait_for_match
 from tests.executive.harness import ExecutiveHarness, open_room
 

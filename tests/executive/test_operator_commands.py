@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from bus.node import Received
+from common.received import Received
 from bus_schemas import sk8o_msgs_pb2 as m
 from executive.mission import load_mission_text
 from executive.runtime import Executive, TickResult

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from bus.clock import FUTURE_STAMP_TOLERANCE_S
-from bus.node import Received
+from common.clock import FUTURE_STAMP_TOLERANCE_S
+from common.received import Received
 from bus_schemas import sk8o_msgs_pb2 as m
 from skills.inputs import InputSnapshot
 from tests.executive.harness import open_room
@@ -66,3 +66,17 @@ def test_a_dead_slam_with_a_clock_ahead_stops_the_robot_within_the_stale_limit(a
     assert ticks_to_zero * PERIOD_S <= 0.3 + PERIOD_S + 1e-9
     assert "stop_on_tracking_loss" in [n.name for n in result.snapshot.nodes]
     assert node(result, "stop_on_tracking_loss").status == "RUNNING"
+
+
+def test_a_pose_in_a_new_map_frame_fails_the_mission_with_zero_command():
+    """SLAM restarted and re-aligned: its poses are in another frame than the goal and the grid."""
+    robot = ScriptedRobot(DRIVE)
+    robot.set_grid(*open_room())
+    robot.map_id = "a1"
+    for _ in range(30):
+        result = robot.tick()
+    assert max(abs(c[0]) for c in robot.commands) > 0.05
+    robot.map_id = "b2"  # the restarted SLAM's frame: its origin is where it restarted
+    result = robot.tick()
+    assert result.status.state == m.MissionStatus.FAILED and "map frame changed" in result.status.reason
+    assert (result.command.speed_mps, result.command.yaw_rate_rps) == (0.0, 0.0)

@@ -229,7 +229,7 @@ def _one_error_line(stderr: str, path: Path) -> str:
     return lines[0]
 
 
-@pytest.mark.parametrize("command,status", [("validate", 1), ("show", 1), ("run", 2), ("sim", 2)])
+@pytest.mark.parametrize("command,status", [("validate", 1), ("show", 2), ("run", 2), ("sim", 2)])
 def test_every_command_refuses_a_bomb_with_one_error_line(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
         command: str, status: int) -> None:

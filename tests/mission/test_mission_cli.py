@@ -68,7 +68,7 @@ def test_show_prints_the_tree_and_writes_dot(tmp_path: Path, capsys: pytest.Capt
 
 
 def test_show_of_an_invalid_mission_prints_errors_and_exits_one(capsys: pytest.CaptureFixture[str]) -> None:
-    assert _run("show", str(INVALID / "empty_composite.yaml")) == 1
+    assert _run("show", str(INVALID / "empty_composite.yaml")) == 2  # cannot be shown: not done
     assert "empty composite: fallback has no children" in capsys.readouterr().err
 
 

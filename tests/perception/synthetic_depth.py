@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from bus.camera import Intrinsics, RgbdFrame
-from bus.geometry import R_BODY_OPTICAL, make_transform, rotation_from_ypr
+from common.camera import Intrinsics, RgbdFrame
+from common.geometry import R_BODY_OPTICAL, make_transform, rotation_from_ypr
 
 
 def T_world_camera_at(x_m: float, y_m: float, height_m: float, yaw_rad: float = 0.0,

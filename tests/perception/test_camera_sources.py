@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bus.camera import D455_640x480, RgbdFrame
+from common.camera import D455_640x480, RgbdFrame
 from perception.sources import BadFrameError, McapCameraSource, frame_from_msg, frame_to_msg
 
 INTR = D455_640x480.scaled(32, 24)
@@ -32,7 +32,7 @@ def test_truncated_message_is_reported() -> None:
 
 
 def test_mcap_source_replays_recorded_frames_in_order(tmp_path) -> None:
-    from bus.recording import McapRecordingWriter
+    from common.recording import McapRecordingWriter
 
     path = tmp_path / "frames.mcap"
     with McapRecordingWriter(path) as writer:

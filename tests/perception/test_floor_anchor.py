@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from bus.camera import D455_640x480
-from bus.geometry import R_BODY_OPTICAL, invert_transform, pose2d_from_camera, rot_y, ypr_from_rotation
+from common.camera import D455_640x480
+from common.geometry import R_BODY_OPTICAL, invert_transform, pose2d_from_camera, rot_y, ypr_from_rotation
 from perception.floor_anchor import FloorAnchor
 from sim.dynamics import Sk8oDynamics
 from sim.render import Renderer

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from bus.camera import D455_640x480
-from bus.geometry import invert_transform
+from common.camera import D455_640x480
+from common.geometry import invert_transform
 from perception.floor import FloorAverager, FloorNotFoundError, average_floor, estimate_floor
 from synthetic_depth import T_world_camera_at, render_depth
 

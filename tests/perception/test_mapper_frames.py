@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from bus.camera import D455_640x480
-from bus.geometry import invert_transform
-from bus.gridmap import OCCUPIED, classify
+from common.camera import D455_640x480
+from common.geometry import invert_transform
+from common.gridmap import OCCUPIED, classify
 from perception.floor import estimate_floor
 from perception.mapping import Mapper, MapperConfig
 from synthetic_depth import T_world_camera_at, frame_of, render_depth

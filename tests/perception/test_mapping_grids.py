@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from perception.mapping.binning import FrameBins
 from perception.mapping.grids import CountConfig, CountGrid, LogOddsConfig, LogOddsGrid, MapFullError
 

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import scipy.ndimage as ndi
 
-from bus.camera import D455_640x480
-from bus.geometry import invert_transform
-from bus.gridmap import FREE, OCCUPIED, UNKNOWN, GridGeometry, classify
+from common.camera import D455_640x480
+from common.geometry import invert_transform
+from common.gridmap import FREE, OCCUPIED, UNKNOWN, GridGeometry, classify
 from perception.floor import FloorAverager, FloorNotFoundError, estimate_floor
 from perception.mapping import Mapper, MapperConfig
 from sim.render import Renderer

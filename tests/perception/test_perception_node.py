@@ -8,9 +8,9 @@ import threading
 import numpy as np
 import pytest
 
-from bus.camera import D455_640x480
-from bus.gridmap import OCCUPIED, classify, msg_to_grid
-from perception.node import PerceptionConfig, PerceptionCore
+from common.camera import D455_640x480
+from common.gridmap import OCCUPIED, classify, msg_to_grid
+from perception.core import PerceptionConfig, PerceptionCore
 from synthetic_depth import T_world_camera_at, frame_of, render_depth
 
 INTR = D455_640x480.scaled(160, 120)
@@ -79,9 +79,9 @@ def test_grid_message_decodes_to_the_mapped_grid() -> None:
 
 
 def test_node_maps_frames_from_the_bus_and_obeys_pause(tmp_path) -> None:
-    from bus.clock import SimClock
+    from common.clock import SimClock
     from bus.config import BusConfig
-    from bus.geometry import quaternion_from_rotation
+    from common.geometry import quaternion_from_rotation
     from bus.node import Bus, Node
     from bus_schemas import sk8o_msgs_pb2 as m
     from perception.node import PerceptionNode

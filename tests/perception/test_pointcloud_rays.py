@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from bus.camera import D455_640x480
-from bus.geometry import invert_transform
+from common.camera import D455_640x480
+from common.geometry import invert_transform
 from perception.mapping.binning import project_depth
 from perception.pointcloud import RayTable, backproject, height_band_mask, map_points
 from synthetic_depth import T_world_camera_at, render_depth
@@ -72,7 +72,7 @@ def test_inverted_band_is_rejected() -> None:
 
 
 def test_fast_window_index_agrees_with_grid_geometry() -> None:
-    from bus.gridmap import GridGeometry
+    from common.gridmap import GridGeometry
     from perception.mapping.binning import _window_flat_index
 
     window = GridGeometry(0.1, 37, 23, -1.85, 0.35)

@@ -7,8 +7,8 @@ import threading
 import numpy as np
 
 from bus import Node
-from bus.camera import D455_640x480, frame_to_msg
-from bus.geometry import invert_transform, quaternion_from_rotation
+from common.camera import D455_640x480, frame_to_msg
+from common.geometry import invert_transform, quaternion_from_rotation
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
 from perception.floor import estimate_floor

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from bus.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, OutsideGridError
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, OutsideGridError
 from skills.planning import PASS_NOT_OBSTACLE, PlanningError, inflate, plan_path, segments_clear
 
 GEOMETRY = GridGeometry.centred(6.0, 6.0, 0.1)

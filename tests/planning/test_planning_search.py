@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from bus.gridmap import OutsideGridError
+from common.gridmap import OutsideGridError
 from skills.planning import (PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, octile_cells, path_length_cells,
                              plan_astar, plan_bfs)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import threading
 
 from bus.node import Node
-from bus.recording import read_messages
+from common.recording import read_messages
 from bus.replay import ReplayError, ReplayOptions, Replayer
 from bus_schemas import sk8o_msgs_pb2 as m
 
@@ -100,7 +100,7 @@ def test_replay_rejects_a_non_positive_rate(bus, mission_recording):
 
 
 def test_node_on_replayed_time_follows_the_recorded_clock(bus_pair, mission_recording):
-    from bus.clock import ReplayClock
+    from common.clock import ReplayClock
     from bus.replay import follow_clock
 
     listener, talker = bus_pair

@@ -5,7 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from bus.recording import read_messages
+from common.recording import read_messages
 from tests.conftest import python_env
 
 from bus_collect import Collected  # noqa: E402 - tests/replay is on sys.path (rootdir conftest)

@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from bus.recording import recover
+from common.recording import recover
 from debug.inspect import inspect_recording, tree_at
 from sk8o.cli import main as sk8o
 
@@ -77,3 +77,25 @@ def test_recording_cut_by_sigkill_inspects_up_to_the_cut_after_recover(tmp_path,
     assert ins.result == "RUNNING"
     assert any(e.kind == "tracking" and "camera covered" in e.text for e in ins.events)
     assert tree_at(fixed, ins.duration_s).tick == ins.ticks
+
+
+def test_a_garbled_message_is_skipped_and_counted_not_the_whole_recording(tmp_path):
+    """A forged publication with the right type but garbage bytes is recorded as is; readers skip it."""
+    from bus_schemas import sk8o_msgs_pb2 as m
+    from common.recording import McapRecordingWriter
+    from debug.inspect import format_inspection, inspect_recording
+    from skills.safety_rules import audit_recording
+
+    path = tmp_path / "garbled.mcap"
+    w = McapRecordingWriter(path)
+    status = m.MissionStatus(mission="x", state=m.MissionStatus.RUNNING, reason="started")
+    w.write("executive/status", status.SerializeToString(), 1_000, 1_000, 1)
+    w.write("executive/command", b"\xff\xff\xff\xff garbage", 2_000, 2_000, 1)
+    w.write("cmd/motors", b"\x0a\xff", 2_500, 2_500, 1)
+    w.write("executive/status", m.MissionStatus(mission="x", state=m.MissionStatus.SUCCEEDED,
+                                                reason="done").SerializeToString(), 3_000, 3_000, 2)
+    w.finish()
+    ins = inspect_recording(path)
+    assert ins.result == "SUCCEEDED" and ins.malformed == 2
+    assert "2 messages that do not parse, skipped" in format_inspection(ins)
+    assert audit_recording(path) == []

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from bus.recording import read_messages
+from common.recording import read_messages
 from debug.rerun import rerun_recording
 from sk8o.cli import main as sk8o
 

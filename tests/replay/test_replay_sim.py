@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from bus.recording import read_messages
+from common.recording import read_messages
 from debug.inspect import inspect_recording, tree_at
 from debug.rerun import rerun_recording
 

@@ -10,7 +10,7 @@ import time
 import pytest
 
 from bus import Node
-from bus.clock import FUTURE_STAMP_TOLERANCE_S
+from common.clock import FUTURE_STAMP_TOLERANCE_S
 from bus.wait import wait_for_node
 from bus_schemas import sk8o_msgs_pb2 as m
 from robot.arbiter import ArbiterNode

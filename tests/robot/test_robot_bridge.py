@@ -14,7 +14,7 @@ import lcm
 import pytest
 
 from bus import Node
-from bus.recording import McapRecordingWriter
+from common.recording import McapRecordingWriter
 from bus.wait import wait_for_match, wait_for_node
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t, motion_ref_t, robot_state_t

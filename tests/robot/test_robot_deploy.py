@@ -75,7 +75,7 @@ def test_launch_command_exits_2_with_a_config_error(tmp_path):
 
 @pytest.fixture(scope="module")
 def small_recording(tmp_path_factory):
-    from bus.camera import D455_640x480
+    from common.camera import D455_640x480
     from robot.realsense_recording import write_recording
     from sim.render import Renderer
     from sim.render_view import camera_pose_at
@@ -145,7 +145,7 @@ def test_robot_and_executive_processes_exchange_over_a_router_in_client_mode(tmp
 def test_started_stack_records_the_lcm_link_into_a_given_writer_and_closes_with_zero(tmp_path):
     from mcap.reader import make_reader
 
-    from bus.recording import McapRecordingWriter
+    from common.recording import McapRecordingWriter
     from bus_schemas.lcm_gen.sk8o_lcm import motion_ref_t
 
     url = private_lcm_url()

@@ -15,8 +15,8 @@ except ImportError as exc:
     raise ImportError(f"pyrealsense2 does not load ({exc}): pip install -e '.[robot]'") from exc
 
 from bus import Node
-from bus.camera import D455_640x480
-from bus.camera import frame_from_msg as msg_to_frame
+from common.camera import D455_640x480
+from common.camera import frame_from_msg as msg_to_frame
 from robot.realsense import (CameraLostError, NoCameraError, RealSenseNode, RealSenseSettings, RealSenseSource,
                              UsbLinkError, check_usb_link, depth_to_mm)
 from robot.realsense_recording import write_recording

@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from bus import Bus, BusConfig, Node, free_tcp_endpoint
-from bus.node import Received
+from common.received import Received
 from robot.router import open_router
 from tests.security.pki import SECURE, Pki, make_pki
 

@@ -105,8 +105,7 @@ def test_two_processes_find_each_other_through_the_rendezvous_on_loopback_only()
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=python_env())
     try:
         assert helper.stdout.readline().strip() == "ready", helper.stderr.read()
-        node = Node("operator", Bus(BusConfig(rendezvous=rendezvous)))
-        node._owns_bus = True
+        node = Node("operator", Bus(BusConfig(rendezvous=rendezvous)), owns_bus=True)
         request_id = uuid.uuid4().hex
         answered = threading.Event()
         node.subscribe("executive/status",

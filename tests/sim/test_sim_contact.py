@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from bus import BusConfig
-from bus.recording import read_messages
+from common.recording import read_messages
 from bus_schemas import sk8o_msgs_pb2 as m
 from sim.scenario import CONTACT_STOP_S, PERIOD_S, ScenarioConfig, run_scenario
 from sk8o.cli import main as sk8o

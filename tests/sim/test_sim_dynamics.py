@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from bus.geometry import ypr_from_rotation
+from common.geometry import ypr_from_rotation
 from sim.collision import footprint_collides, min_clearance_m, nearest_obstacle
 from sim.dynamics import Sk8oDynamics
 from sim.robot import RobotParams, RobotParamsError

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 
 from bus import Bus, BusConfig, Node, free_tcp_endpoint
-from bus.camera import D455_640x480
+from common.camera import D455_640x480
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
-from bus.camera import frame_to_msg
+from common.camera import frame_to_msg
 from sim.node import SimCore, SimNode, robot_state_msg, truth_to_msg
 from sim.world import load_world
 
@@ -159,7 +159,7 @@ def test_stale_motor_command_is_treated_as_zero(buses):
 
 
 def test_realtime_mode_steps_on_the_node_clock_and_follows_motor_commands(buses):
-    from bus.clock import SimClock, nanoseconds
+    from common.clock import SimClock, nanoseconds
 
     sim_bus, test_bus = buses
     clock = SimClock(nanoseconds(10.0))
@@ -189,7 +189,7 @@ def test_realtime_mode_steps_on_the_node_clock_and_follows_motor_commands(buses)
 
 
 def test_realtime_frames_carry_the_clock_time_even_after_a_stall(buses):
-    from bus.clock import SimClock, nanoseconds
+    from common.clock import SimClock, nanoseconds
 
     sim_bus, _ = buses
     clock = SimClock(nanoseconds(5.0))

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from bus import Bus, BusConfig, Node
-from bus.recording import read_messages
+from common.recording import read_messages
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
 from sim.scenario import ScenarioConfig, ScenarioRunner

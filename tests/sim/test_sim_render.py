@@ -5,8 +5,8 @@ import cv2
 import numpy as np
 import pytest
 
-from bus.camera import D455_640x480
-from bus.geometry import R_BODY_OPTICAL, make_transform, rot_y, rot_z
+from common.camera import D455_640x480
+from common.geometry import R_BODY_OPTICAL, make_transform, rot_y, rot_z
 from sim.render import NoiseModel, Renderer
 from sim.render_view import camera_pose_at
 from sim.world import load_world
@@ -193,8 +193,8 @@ def test_back_projected_depth_lands_on_the_worlds_true_occupancy():
     """Renderer, camera frames and T_world_map agree: obstacle points fall in occupied cells."""
     from scipy.ndimage import binary_dilation
 
-    from bus.geometry import invert_transform
-    from bus.gridmap import GridGeometry
+    from common.geometry import invert_transform
+    from common.gridmap import GridGeometry
 
     world = load_world("cluttered")
     intr = D455_640x480.scaled(320, 240)
@@ -216,7 +216,7 @@ def test_back_projected_depth_lands_on_the_worlds_true_occupancy():
 
 def test_any_camera_pose_gives_a_frame_with_depth_in_the_sensor_range():
     """Inside boxes, behind walls, upside down, spinning: never an error, never out-of-range depth."""
-    from bus.geometry import R_BODY_OPTICAL, rotation_from_ypr
+    from common.geometry import R_BODY_OPTICAL, rotation_from_ypr
 
     rng = np.random.default_rng(0)
     world = load_world("lab")

@@ -4,7 +4,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from bus.gridmap import GridGeometry
+from common.gridmap import GridGeometry
 from sim.collision import footprint_collides
 from sim.world import WorldError, list_worlds, load_world
 

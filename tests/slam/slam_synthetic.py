@@ -11,8 +11,8 @@ import math
 import cv2
 import numpy as np
 
-from bus.camera import D455_640x480, Intrinsics
-from bus.geometry import R_BODY_OPTICAL, make_transform, rot_z
+from common.camera import D455_640x480, Intrinsics
+from common.geometry import R_BODY_OPTICAL, make_transform, rot_z
 
 ROOM_MIN = np.array([-3.0, -3.0, 0.0])
 ROOM_MAX = np.array([4.0, 3.0, 2.5])

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pytest
 
-from bus.camera import D455_640x480
+from common.camera import D455_640x480
 from perception.slam.types import TrackingState
 from sk8o.commands.slam_eval import evaluate, sim_frames
 
@@ -53,7 +53,7 @@ def test_full_lab_drive_at_640x480_is_tracked_every_frame_within_2_cm(profile):
 def test_lab_circle_closes_its_loop_and_the_end_point_error_drops():
     import numpy as np
 
-    from bus.geometry import invert_transform
+    from common.geometry import invert_transform
 
     frames = sim_frames("lab", "circle_2m", width=640)
     report = evaluate(frames, D455_640x480)

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from bus.camera import RgbdFrame
-from bus.geometry import invert_transform
+from common.camera import RgbdFrame
+from common.geometry import invert_transform
 from perception.slam import SlamCore, SlamInputError, TrackingState, make_tracker
 from perception.slam.orb_tracker import OrbTracker, OrbTrackerConfig
 from perception.slam.types import SlamBackendUnavailable, Tracker

@@ -146,6 +146,14 @@ class RecordedMessage:
             raise RecordingError(f"malformed {self.topic} message at {self.log_time_ns} ns: {exc}") from exc
         return msg
 
+    def try_decode(self) -> Message | None:
+        """The typed message, or None when its bytes do not parse (a forged or garbled publication is
+        recorded byte for byte; readers skip and count it instead of refusing the whole file)."""
+        try:
+            return self.decode()
+        except RecordingError:
+            return None
+
 
 def iter_records(path: str | Path, tolerate_truncation: bool = True) -> Iterator[object]:
     """Every complete record of an MCAP file in file order, finished or cut off by a crash."""
