@@ -191,9 +191,10 @@ class Arbiter:
         return self._clipped(*self._auto, Mode.AUTO, "")
 
     def _blind(self, speed: float, yaw_rate: float) -> MotorOutput:
-        """Tracking lost: at most the blind-retrace limits (skills.safety_rules), whatever autonomy asks."""
-        s = min(max(speed, -RETRACE_MAX_SPEED_MPS), RETRACE_MAX_SPEED_MPS)
-        w = min(max(yaw_rate, -RETRACE_MAX_YAW_RATE_RPS), RETRACE_MAX_YAW_RATE_RPS)
+        """Blind: at most a retrace (skills.safety_rules), whatever autonomy asks: reversing, at most
+        0.10 m/s and 15 deg/s, never forward and never a turn on the spot."""
+        s = min(max(speed, -RETRACE_MAX_SPEED_MPS), 0.0)
+        w = 0.0 if s == 0.0 else min(max(yaw_rate, -RETRACE_MAX_YAW_RATE_RPS), RETRACE_MAX_YAW_RATE_RPS)
         out = self._clipped(s, w, Mode.AUTO, "no fresh tracked pose: blind-retrace limits")
         return out._replace(limited=out.limited or (s, w) != (speed, yaw_rate))
 

@@ -161,10 +161,11 @@ def test_a_slam_that_says_ok_but_sends_no_pose_gets_only_blind_limits():
 def test_pose_age_counts_slam_latency_like_the_executive():
     arb = GatedArbiter(pose_timeout_s=0.3)
     arb.on_pose(400 * MS, stamp_ns=250 * MS)  # received 150 ms after its frame
-    arb.on_auto(VelocityRef(0.2, 0.0), 540 * MS)
+    arb.on_auto(VelocityRef(0.2, 0.1), 540 * MS)
     assert arb.output(550 * MS).mode == Mode.AUTO and not arb.output(550 * MS).limited
     out = arb.output(560 * MS)  # 0.31 s after the frame, 0.16 s after receipt
-    assert "blind" in out.reason and out.speed_mps <= 0.10
+    # Blind: never forward, and so no turn on the spot either (soak finding: 0.10 m/s forward).
+    assert "blind" in out.reason and (out.speed_mps, out.yaw_rate_rps) == (0.0, 0.0)
     arb.on_pose(600 * MS, stamp_ns=30_000 * MS)  # a stamp from the future does not make it younger
     arb.on_tracking(800 * MS, good=True)
     arb.on_auto(VelocityRef(0.2, 0.0), 940 * MS)
