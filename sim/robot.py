@@ -8,7 +8,6 @@ describe the LQR-balanced response to velocity and yaw-rate references.
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ from ruamel.yaml.comments import CommentedMap
 from ruamel.yaml.error import MarkedYAMLError
 
 from common.geometry import R_BODY_OPTICAL, make_transform, rot_y
+from common.yamlpos import did_you_mean, node_position, problem_position
 
 DEFAULT_ROBOT_YAML = Path(__file__).resolve().parent / "robot.yaml"
 
@@ -65,8 +65,8 @@ class RobotParams:
         try:
             doc = YAML(typ="rt").load(path.read_text())
         except MarkedYAMLError as exc:
-            mark = exc.problem_mark
-            raise RobotParamsError(f"{path}:{mark.line + 1}:{mark.column + 1}: yaml: {exc.problem}") from None
+            line, col = problem_position(exc)
+            raise RobotParamsError(f"{path}:{line}:{col}: yaml: {exc.problem}") from None
         except OSError as exc:
             raise RobotParamsError(f"{path}:0:0: robot: cannot read file ({exc.strerror})") from None
         if doc is None:
@@ -76,11 +76,9 @@ class RobotParams:
         names = [f.name for f in dataclasses.fields(cls)]
         values = {}
         for key in doc:
-            line, col = (p + 1 for p in doc.lc.key(key))
+            line, col = node_position(doc, key)
             if key not in names:
-                near = difflib.get_close_matches(str(key), names, n=1)
-                hint = f"; did you mean '{near[0]}'?" if near else ""
-                raise RobotParamsError(f"{path}:{line}:{col}: {key}: unknown parameter{hint}")
+                raise RobotParamsError(f"{path}:{line}:{col}: {key}: unknown parameter{did_you_mean(str(key), names)}")
             value = doc[key]
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise RobotParamsError(f"{path}:{line}:{col}: {key}: expected a finite number, got {value!r}")

@@ -31,6 +31,7 @@ from ruamel.yaml.composer import Composer
 from ruamel.yaml.error import MarkedYAMLError
 from ruamel.yaml.events import AliasEvent
 
+from common.boundedfile import FileTooBig, NotARegularFile, read_bounded
 from common.geometry import make_transform, rot_z
 from common.gridmap import GridGeometry
 from common.yamlpos import byte_position, did_you_mean, mark_position, node_position, problem_position
@@ -268,36 +269,20 @@ def _read_world_text(path: Path) -> str:
         return WorldError(str(path), 0, 0, "world", message)
 
     try:
-        before = os.stat(path)
-        if not stat.S_ISREG(before.st_mode):
-            raise fail(f"not a regular file ({_file_kind(before.st_mode)})")
-        if before.st_size > MAX_WORLD_BYTES:
-            raise fail(f"larger than {MAX_WORLD_BYTES // 1024} KiB ({before.st_size} bytes), the limit for a world")
-        with os.fdopen(os.open(path, os.O_RDONLY | os.O_NONBLOCK), "rb") as handle:
-            opened = os.fstat(handle.fileno())
-            if not stat.S_ISREG(opened.st_mode):
-                raise fail(f"not a regular file ({_file_kind(opened.st_mode)})")
-            data = handle.read(MAX_WORLD_BYTES + 1)
+        data = read_bounded(path, MAX_WORLD_BYTES)
+    except FileTooBig as exc:
+        raise fail(f"{exc}, the limit for a world") from None
+    except NotARegularFile as exc:
+        raise fail(str(exc)) from None
     except FileNotFoundError:
         raise fail("file does not exist") from None
     except OSError as exc:
         raise fail(f"cannot read it: {exc.strerror or exc}") from None
-    if len(data) > MAX_WORLD_BYTES:
-        raise fail(f"larger than {MAX_WORLD_BYTES // 1024} KiB, the limit for a world")
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise WorldError(str(path), *byte_position(data, exc.start), "yaml", "not UTF-8 text") from None
 
-
-def _file_kind(mode: int) -> str:
-    if stat.S_ISDIR(mode):
-        return "a directory"
-    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-        return "a device"
-    if stat.S_ISFIFO(mode):
-        return "a fifo"
-    return "a socket" if stat.S_ISSOCK(mode) else "not a plain file"
 
 
 class _TooDeep(Exception):

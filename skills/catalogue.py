@@ -18,7 +18,8 @@ from skills import (  # noqa: F401 - imported for their registration
     rotate_in_place,
     clear_local_map,
 )
-from skills.params import MAX_SPEED_MPS, MAX_YAW_RATE_DPS, PLANNERS
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
+from skills.planning import PLANNERS
 from skills.spec import SkillSpec
 
 __all__ = ["MAX_SPEED_MPS", "MAX_YAW_RATE_DPS", "PLANNERS", "specs"]

@@ -12,7 +12,7 @@ from skills.spec import Param
 from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
 
 __all__ = ["ALLOW_UNKNOWN", "CLEARANCE", "COSTMAP_PARAMS", "INFER_GAP", "INFLATION", "MAX_SPEED_MPS",
-           "MAX_YAW_RATE_DPS", "PLANNER", "PLANNERS", "ROBOT_RADIUS", "SHADOW_REACH", "TOLERANCE",
+           "MAX_YAW_RATE_DPS", "PLANNER", "ROBOT_RADIUS", "SHADOW_REACH", "TOLERANCE",
            "goal_param"]
 
 

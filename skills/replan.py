@@ -7,7 +7,8 @@ from py_trees.common import Status
 from skills import keys
 from skills.base import Skill
 from skills.params import ALLOW_UNKNOWN, COSTMAP_PARAMS, PLANNER, goal_param
-from skills.planning_step import path_blocked, plan_once, distance_to_path
+from skills.planning.route import distance_to_path
+from skills.planning_step import path_blocked, plan_once
 from skills.spec import Param, behaviour_for, register_skill
 
 SPEC = register_skill(

@@ -9,22 +9,17 @@ world can move together and be run from anywhere. The checks are those of the si
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from executive.mission.errors import MissionError, listing, nearest
 from executive.mission.model import Mission
 from executive.mission.yamlsource import Pos
-
-if TYPE_CHECKING:
-    from sim.world import WorldError
+from sim.world import WorldError, is_world_name, list_worlds, load_world, resolve_world
 
 __all__ = ["mission_world", "world_errors"]
 
 
 def mission_world(mission: Mission) -> str | None:
     """The mission's world as load_world should get it (None when the mission names none)."""
-    from sim.world import resolve_world
-
     if mission.world is None:
         return None
     return resolve_world(mission.world, Path(mission.file).parent)
@@ -35,8 +30,6 @@ def world_errors(ref: str, pos: Pos, base_dir: str | Path) -> list[MissionError]
 
     Problems with the file as a whole point at the mission's `world:`; problems inside it point into it.
     """
-    from sim.world import WorldError, is_world_name, list_worlds, load_world, resolve_world
-
     if is_world_name(ref) and ref not in list_worlds():
         names = list_worlds()
         return [MissionError(pos.file, pos.line, pos.column, f"unknown world '{ref}'", key="world",

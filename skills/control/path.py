@@ -71,6 +71,8 @@ class Polyline:
         wins, so a closed loop starts at its beginning, not at its end.
         """
         p = np.asarray(xy, dtype=float)
+        if not np.all(np.isfinite(p)):
+            raise PathError(f"cannot project a non-finite point {p.tolist()} onto the path")
         length_sq = np.maximum(self.seg_len**2, 1e-18)
         t = np.einsum("ij,ij->i", p - self.starts, self.deltas) / length_sq
         # Clamp each segment's foot point into the allowed arc-length window.

@@ -29,6 +29,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from skills.planning.inflation import inflate
+
 from common.gridmap import OCCUPIED, UNKNOWN, GridGeometry, classify
 from skills.planning.result import PlanningError
 
@@ -167,18 +169,11 @@ def build_costmap(log_odds: np.ndarray, geometry: GridGeometry, config: CostmapC
 
 def _inflate(mask: np.ndarray, config: CostmapConfig, cell_size_m: float) -> np.ndarray:
     """Cells whose centre is within the inflation radius of a True cell."""
-    if not mask.any():
-        return np.zeros(mask.shape, dtype=bool)
     if config.inflation_cells is not None:
         # The thesis' square inflation (5 x 5 block for 2 cells), kept for missions that ask for it.
-        size = 2 * config.inflation_cells + 1
-        element = np.ones((size, size), dtype=np.uint8)
-    else:
-        radius = config.inflation_radius_cells(cell_size_m)
-        k = int(np.floor(radius))
-        yy, xx = np.mgrid[-k:k + 1, -k:k + 1]
-        element = (xx * xx + yy * yy <= radius * radius + 1e-9).astype(np.uint8)
-    return cv2.dilate(mask.astype(np.uint8), element, borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)
+        return inflate(mask, config.inflation_cells, "square")
+    return inflate(mask, config.inflation_radius_cells(cell_size_m), "disc")
+
 
 __all__ = ["CLEARANCE_M", "ROBOT_RADIUS_M", "Costmap", "CostmapConfig", "build_costmap", "convex_outline",
            "infer_walls",

@@ -8,6 +8,7 @@ robot: that is ``inflate(occupied, 2)`` with the default square shape.
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 from scipy import ndimage
 
@@ -16,19 +17,26 @@ from skills.planning.result import PlanningError
 SHAPES = ("square", "disc")
 
 
-def inflate(occupied: np.ndarray, radius_cells: int, shape: str = "square") -> np.ndarray:
-    """Cells within ``radius_cells`` of an occupied cell (square = Chebyshev, disc = Euclidean)."""
+def inflate(occupied: np.ndarray, radius_cells: float, shape: str = "square") -> np.ndarray:
+    """Cells within ``radius_cells`` of an occupied cell (square = Chebyshev, disc = Euclidean).
+
+    Distances are between cell centres; a disc radius may be fractional (a footprint in metres over
+    the cell size), a square one is rounded down to whole cells.
+    """
     if radius_cells < 0:
         raise PlanningError(f"inflation radius must be >= 0 cells, got {radius_cells}")
     if shape not in SHAPES:
         raise PlanningError(f"inflation shape must be one of {SHAPES}, got {shape!r}")
     occupied = np.asarray(occupied, dtype=bool)
-    if radius_cells == 0 or not occupied.any():
+    k = int(np.floor(radius_cells + 1e-9))
+    if k == 0 or not occupied.any():
         return occupied.copy()
     if shape == "square":
-        size = 2 * radius_cells + 1
-        return ndimage.maximum_filter(occupied, size=size, mode="constant", cval=False)
-    return ndimage.distance_transform_edt(~occupied) <= radius_cells + 1e-9
+        element = np.ones((2 * k + 1, 2 * k + 1), dtype=np.uint8)
+    else:
+        yy, xx = np.mgrid[-k:k + 1, -k:k + 1]
+        element = (xx * xx + yy * yy <= radius_cells * radius_cells + 1e-9).astype(np.uint8)
+    return cv2.dilate(occupied.astype(np.uint8), element, borderType=cv2.BORDER_CONSTANT, borderValue=0).astype(bool)
 
 
 def clearance_cost(blocked: np.ndarray, cell_size_m: float, *, reach_m: float = 0.5,

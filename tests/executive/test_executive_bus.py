@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import math
 
 import numpy as np
@@ -110,11 +112,12 @@ def test_operator_pause_holds_zero_and_resume_continues(harness):
 
 def test_exception_in_a_skill_fails_the_mission_cleanly_with_zero_command(harness):
     _drive(harness, 10)
-    harness.x = float("nan")  # a corrupt pose reaches follow_carrot, which raises
+    harness.x = float("nan")  # a corrupt pose reaches the skills that measure it against the path, which raise
     cmd, tree = harness.tick()
     ex = harness.exe.executive
     assert ex.state == S.FAILED
-    assert "exception in skill 'follow_carrot'" in ex.reason and "harness.yaml:" in ex.reason
+    assert re.search(r"exception in skill '(replan|follow_carrot)' \(harness\.yaml:\d+:\d+\)", ex.reason), ex.reason
+    assert "non-finite" in ex.reason
     assert (cmd.speed_mps, cmd.yaw_rate_rps) == (0.0, 0.0)
     harness.x = 0.0
     cmd, _ = harness.tick()  # the node keeps running and keeps the motors at zero

@@ -26,7 +26,7 @@ def _plan(log_odds, start, goal, config=None, planner="bfs"):
 
 
 def _samples(path_xy) -> np.ndarray:
-    from skills.planning_step import sample_path
+    from skills.planning.route import sample_path
 
     return sample_path(path_xy, 0.02)
 
