@@ -23,9 +23,9 @@ import zenoh
 from bus.envelope import BadEnvelopeError, Envelope
 from bus.envelope import pack as pack_envelope
 from bus.node import LIVELINESS_PREFIX, Bus, encoding_for, expected_encoding
-from common.recording import RecordingError, read_messages
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import TOPICS
+from common.recording import RecordingError, read_messages
 from skills.safety_rules import AUDITED_TOPICS, STALE_POSE_S, TERMINAL, SafetyAuditor
 
 REPO = Path(__file__).resolve().parents[1]

@@ -44,7 +44,6 @@ def _make_payload(kind: str, send_ns: int) -> bytes:
 
 
 def receiver(endpoint: str, mode: str, kind: str, count: int, results, ready) -> None:
-    import zenoh
 
     from bus import Bus, BusConfig, Node
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from common.camera import D455_640x480
 from common.geometry import R_BODY_OPTICAL, invert_transform, make_transform, rotation_from_ypr
-from common.gridmap import classify, OCCUPIED
+from common.gridmap import OCCUPIED, classify
 from perception.depth_filter import remove_speckles
 from perception.mapping import Mapper, MapperConfig
 from perception.mapping.raycast import cast_free_reference

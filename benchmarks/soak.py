@@ -49,13 +49,24 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _soak_kit import (CHAOS_KINDS, WRONG_POSE_M, Chaos, Liveliness, Proc, RunAnalysis,  # noqa: E402
-                       analyse_recording, kill_leftovers, sk8o_cmd, wait_for_subscriber)
+from _soak_kit import (  # noqa: E402
+    CHAOS_KINDS,
+    WRONG_POSE_M,
+    Chaos,
+    Liveliness,
+    Proc,
+    RunAnalysis,
+    analyse_recording,
+    kill_leftovers,
+    sk8o_cmd,
+    wait_for_subscriber,
+)
+
 from bus import Bus, BusConfig, Node  # noqa: E402
-from common.clock import FUTURE_STAMP_TOLERANCE_S  # noqa: E402
 from bus.config import free_tcp_endpoint  # noqa: E402
 from bus_schemas import sk8o_msgs_pb2 as m  # noqa: E402
 from bus_schemas.registry import TOPICS  # noqa: E402
+from common.clock import FUTURE_STAMP_TOLERANCE_S  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 MISSION = "missions/reach_goal.yaml"

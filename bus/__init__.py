@@ -3,10 +3,10 @@
 Clocks and Received live in `common` (Zenoh-free); they are re-exported here for the nodes' convenience.
 """
 
-from common.clock import Clock, ReplayClock, SimClock, WallClock
-from common.received import Received
 from bus.config import BusConfig, free_tcp_endpoint
 from bus.node import Bus, LatestReader, Node, Publisher
+from common.clock import Clock, ReplayClock, SimClock, WallClock
+from common.received import Received
 
 __all__ = ["Bus", "BusConfig", "Clock", "LatestReader", "Node", "Publisher", "Received", "ReplayClock",
            "SimClock", "WallClock", "free_tcp_endpoint"]

@@ -20,7 +20,6 @@ import logging
 import signal
 import statistics
 import threading
-import time
 from collections import defaultdict, deque
 from dataclasses import dataclass, field
 from typing import Callable, Generic, TypeVar
@@ -29,13 +28,14 @@ import zenoh
 from foxglove_schemas_protobuf.Log_pb2 import Log
 from google.protobuf.message import DecodeError, Message
 
-from common.clock import FUTURE_STAMP_TOLERANCE_S, Clock, WallClock, nanoseconds
-from common.received import Received
 from bus.config import BusConfig
 from bus.envelope import BadEnvelopeError, Envelope
 from bus.envelope import pack as pack_envelope
 from bus_schemas import sk8o_msgs_pb2 as m
-from bus_schemas.registry import Rate, Topic, key_expr, split_key, topic as lookup_topic
+from bus_schemas.registry import Rate, Topic, key_expr, split_key
+from bus_schemas.registry import topic as lookup_topic
+from common.clock import FUTURE_STAMP_TOLERANCE_S, Clock, WallClock, nanoseconds
+from common.received import Received
 
 log = logging.getLogger("sk8o.bus")
 

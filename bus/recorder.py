@@ -19,8 +19,8 @@ import zenoh
 
 from bus.envelope import BadEnvelopeError, Envelope
 from bus.node import Node, expected_encoding
-from common.recording import McapRecordingWriter
 from bus_schemas.registry import TOPICS, split_key
+from common.recording import McapRecordingWriter
 
 log = logging.getLogger("sk8o.recorder")
 

@@ -16,12 +16,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Sequence
 
-
-from common.clock import ReplayClock
 from bus.node import Node, Publisher
-from common.recording import RecordedMessage, RecordingError, read_messages
 from bus_schemas import sk8o_msgs_pb2 as m
-from bus_schemas.registry import TOPICS, Topic
+from bus_schemas.registry import TOPICS
+from common.clock import ReplayClock
+from common.recording import RecordedMessage, RecordingError, read_messages
 
 log = logging.getLogger("sk8o.replay")
 

@@ -16,7 +16,8 @@ from typing import IO, Iterable, Iterator
 
 from google.protobuf.message import DecodeError, Message
 from mcap.exceptions import McapError
-from mcap.records import Channel, Message as McapMessage, Schema
+from mcap.records import Channel, Schema
+from mcap.records import Message as McapMessage
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 from mcap_protobuf.schema import build_file_descriptor_set

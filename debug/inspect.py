@@ -15,8 +15,8 @@ import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from common.recording import RecordedMessage, RecordingError
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.recording import RecordedMessage, RecordingError
 from debug.diagnostics import summary as diagnostics_summary
 from debug.diagnostics import table as diagnostics_table
 from debug.scan import ScannedRecording, scan

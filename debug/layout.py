@@ -15,8 +15,7 @@ from pathlib import Path
 import foxglove.layouts as fl
 
 from common.gridmap import LOGODDS_MAX, LOGODDS_MIN
-from debug.view import (COLOUR_TOPIC, DEPTH_TOPIC, LOG_TOPIC, MARKERS_TOPIC, POSE_TOPIC, TREE_TEXT_TOPIC,
-                        TRUTH_TOPIC)
+from debug.view import COLOUR_TOPIC, DEPTH_TOPIC, LOG_TOPIC, MARKERS_TOPIC, POSE_TOPIC, TREE_TEXT_TOPIC, TRUTH_TOPIC
 
 
 def _grid_settings() -> fl.BaseRendererGridTopicSettings:

@@ -14,8 +14,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from common.gridmap import FREE, OCCUPIED, GridGeometry, classify, msg_to_grid
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.gridmap import FREE, OCCUPIED, GridGeometry, classify, msg_to_grid
 from debug.scan import ScannedRecording, scan
 
 PLOT_TOPICS = ("map/grid", "plan/path", "slam/pose", "sim/truth", "slam/tracking", "perception/control",

@@ -16,14 +16,14 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Sequence
 
+from bus_schemas import sk8o_msgs_pb2 as m
 from common.received import Received
 from common.recording import RecordedMessage, RecordingError
-from bus_schemas import sk8o_msgs_pb2 as m
 from debug.scan import scan
+from debug.treewalk import walk_snapshot
 from executive.inputs import INPUT_TOPICS, InputCollector
 from executive.mission import load_mission
 from executive.runtime import Executive
-from debug.treewalk import walk_snapshot
 
 DEFAULT_CONTROL_PERIOD_S = 1.0 / 15.0
 

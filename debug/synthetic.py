@@ -16,11 +16,11 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, grid_to_msg
+from bus_schemas import sk8o_msgs_pb2 as m
 from common.geometry import R_BODY_OPTICAL, make_transform, quaternion_from_rotation, rot_z
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, grid_to_msg
 from common.received import Received
 from common.recording import McapRecordingWriter
-from bus_schemas import sk8o_msgs_pb2 as m
 from executive.inputs import InputCollector
 from executive.mission import load_mission
 from executive.runtime import Executive

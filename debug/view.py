@@ -19,8 +19,7 @@ from typing import Callable
 
 import foxglove
 import numpy as np
-from foxglove.websocket import (Capability, PlaybackCommand, PlaybackControlRequest, PlaybackState,
-                                PlaybackStatus)
+from foxglove.websocket import Capability, PlaybackCommand, PlaybackControlRequest, PlaybackState, PlaybackStatus
 from foxglove_schemas_protobuf.Color_pb2 import Color
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from foxglove_schemas_protobuf.Log_pb2 import Log
@@ -30,9 +29,9 @@ from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from google.protobuf.message import DecodeError, Message
 from mcap_protobuf.schema import build_file_descriptor_set
 
-from common.recording import RecordedMessage
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import TOPICS
+from common.recording import RecordedMessage
 from debug.scan import scan
 from debug.treewalk import walk_snapshot
 

@@ -19,9 +19,9 @@ from py_trees.common import Status
 
 from bus_schemas import sk8o_msgs_pb2 as m
 from executive.builder import build_tree
-from skills.context import ExecutiveContext, TickOutputs
 from executive.inputs import InputSnapshot
 from executive.mission.model import Mission
+from skills.context import ExecutiveContext, TickOutputs
 from skills.goal_range import goal_problem
 
 S = m.MissionStatus

@@ -14,10 +14,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bus_schemas import sk8o_msgs_pb2 as m
 from common.camera import RgbdFrame
 from common.geometry import quaternion_from_rotation
 from common.gridmap import UNKNOWN, classify, grid_to_msg
-from bus_schemas import sk8o_msgs_pb2 as m
 from perception.floor import FloorAverager, FloorConfig, FloorEstimate, FloorNotFoundError
 from perception.mapping import Mapper, MapperConfig
 

@@ -10,6 +10,7 @@ freedom; x, y and yaw stay SLAM's.
 from __future__ import annotations
 
 import math
+
 import numpy as np
 
 from common.camera import RgbdFrame

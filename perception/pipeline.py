@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from common.camera import RgbdFrame
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.camera import RgbdFrame
 from perception.core import PerceptionConfig, PerceptionCore
 from perception.floor_anchor import FloorAnchor
 from perception.slam import RateEstimator, SlamCore

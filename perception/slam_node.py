@@ -9,13 +9,13 @@ from __future__ import annotations
 import threading
 
 from bus import Bus, Clock, Node
+from bus_schemas import sk8o_msgs_pb2 as m
 from common.camera import BadFrameError, frame_from_msg
 from common.geometry import make_transform, rotation_from_quaternion
 from common.received import Received
 from perception.floor_anchor import FloorAnchor
 from perception.slam import SlamCore
 from perception.slam.messages import TRACKING_STATE, new_map_id, pose_message, slam_tracking_message
-from bus_schemas import sk8o_msgs_pb2 as m
 
 TRACKING_PERIOD_NS = 1_000_000_000
 

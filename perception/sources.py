@@ -10,8 +10,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Iterator, Protocol
 
-import numpy as np
-
 from common.camera import BadFrameError, RgbdFrame, frame_from_msg, frame_to_msg  # noqa: F401 (re-exported)
 
 CAMERA_TOPIC = "camera/rgbd"

@@ -25,10 +25,10 @@ import threading
 from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
-from common.clock import Clock, SimClock, nanoseconds
-from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from bus.node import Bus, Node, Received
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.clock import Clock, SimClock, nanoseconds
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from skills.safety_rules import GOOD_TRACKING, RETRACE_MAX_SPEED_MPS, RETRACE_MAX_YAW_RATE_RPS, STALE_POSE_S
 
 

@@ -23,12 +23,12 @@ from typing import Any, NamedTuple
 
 import zenoh
 
-from common.clock import Clock, nanoseconds
 from bus.node import LIVELINESS_PREFIX, Bus, Node, Received
-from common.recording import McapRecordingWriter
-from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t, motion_ref_t, robot_state_t
+from common.clock import Clock, nanoseconds
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
+from common.recording import McapRecordingWriter
 
 log = logging.getLogger("sk8o.robot.bridge")
 

@@ -17,11 +17,11 @@ from ruamel.yaml.comments import CommentedMap, CommentedSeq
 from ruamel.yaml.error import MarkedYAMLError
 
 from bus.config import BusConfig, BusConfigError
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
 from common.yamlpos import did_you_mean, node_position, problem_position
 from robot.arbiter import ArbiterLimits
 from robot.bridge import DEFAULT_LCM_URL, JoystickScale, LcmChannels, ReferenceScale, ScaleConfigError
 from robot.realsense import RealSenseSettings
-from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
 
 
 class RobotConfigError(ValueError):

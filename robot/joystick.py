@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from common.clock import WallClock
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t
+from common.clock import WallClock
 
 log = logging.getLogger("sk8o.robot.joystick")
 

@@ -14,8 +14,8 @@ import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from common.clock import Clock
 from bus.node import Bus, BusOpenError, Node, install_signal_handlers
+from common.clock import Clock
 from common.recording import McapRecordingWriter
 from robot.arbiter import ArbiterNode
 from robot.bridge import BridgeError, LcmBridge

@@ -21,10 +21,9 @@ from typing import Iterator
 
 import numpy as np
 
-from common.camera import Intrinsics, RgbdFrame
-from common.clock import Clock
 from bus.node import Bus, Node
-from common.camera import frame_to_msg
+from common.camera import Intrinsics, RgbdFrame, frame_to_msg
+from common.clock import Clock
 
 log = logging.getLogger("sk8o.robot.realsense")
 

@@ -22,10 +22,10 @@ from typing import Any
 
 import numpy as np
 
+from bus.node import Bus, Node, Received
 from common.camera import D455_640x480, Intrinsics, RgbdFrame, frame_to_msg
 from common.clock import Clock, SimClock, WallClock, nanoseconds
-from common.geometry import fill_transform, invert_transform, pose2d_from_camera
-from bus.node import Bus, Node, Received
+from common.geometry import fill_transform, invert_transform
 from sim.collision import nearest_obstacle
 from sim.dynamics import RobotState, Sk8oDynamics
 from sim.render import Renderer

@@ -25,11 +25,11 @@ import numpy as np
 from foxglove_schemas_protobuf.Log_pb2 import Log
 
 from bus import Bus, BusConfig, Node, SimClock
+from bus.node import DIAGNOSTICS_PERIOD_S, Received
+from bus_schemas import sk8o_msgs_pb2 as m
 from common.camera import D455_640x480, RgbdFrame, frame_to_msg
 from common.clock import nanoseconds
-from bus.node import DIAGNOSTICS_PERIOD_S, Received
 from common.recording import McapRecordingWriter
-from bus_schemas import sk8o_msgs_pb2 as m
 from executive.inputs import InputCollector
 from executive.mission import load_mission
 from executive.mission.worlds import mission_world

@@ -19,8 +19,7 @@ from __future__ import annotations
 import hashlib
 import math
 import os
-import stat
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 

@@ -19,6 +19,7 @@ import sys
 
 import sk8o.commands as commands_pkg
 
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="sk8o",

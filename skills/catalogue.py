@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+# The import order is the registration order: docs and `sk8o show` list skills the way a mission runs them.
+# isort: off
 from skills import (  # noqa: F401 - imported for their registration
     initialise_floor_plane,
     map_while_stationary,
@@ -18,6 +20,7 @@ from skills import (  # noqa: F401 - imported for their registration
     rotate_in_place,
     clear_local_map,
 )
+# isort: on
 from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
 from skills.planning import PLANNERS
 from skills.spec import SkillSpec

@@ -13,12 +13,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bus_schemas import sk8o_msgs_pb2 as m
 from common.clock import FUTURE_STAMP_TOLERANCE_S, nanoseconds
 from common.gridmap import FREE, OCCUPIED, GridGeometry, classify
 from common.received import Received
-from bus_schemas import sk8o_msgs_pb2 as m
 from skills.control.motion import Odometry
-
 
 _FUTURE_TOLERANCE_NS = nanoseconds(FUTURE_STAMP_TOLERANCE_S)
 

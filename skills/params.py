@@ -7,9 +7,9 @@ after 0.3 s. Each skill declares its own parameters next to its class in skills/
 
 from __future__ import annotations
 
+from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
 from skills.planning.planner import PLANNERS
 from skills.spec import Param
-from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_DPS
 
 __all__ = ["ALLOW_UNKNOWN", "CLEARANCE", "COSTMAP_PARAMS", "INFER_GAP", "INFLATION", "MAX_SPEED_MPS",
            "MAX_YAW_RATE_DPS", "PLANNER", "ROBOT_RADIUS", "SHADOW_REACH", "TOLERANCE",

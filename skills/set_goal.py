@@ -12,6 +12,7 @@ from skills.base import Skill
 from skills.params import goal_param
 from skills.spec import Param, behaviour_for, register_skill
 
+
 def check_set_goal(params: Mapping[str, Any]) -> list[str]:
     has_goal = params.get("goal") is not None
     has_list = params.get("waypoints") is not None

@@ -18,8 +18,14 @@ from pathlib import Path
 import skills.catalogue  # noqa: F401  (registers the skills)
 from common.yamlpos import byte_position
 from executive.mission.budget import Budget, Refused
-from executive.mission.declarations import (HEADER_KEYS, TOP_KEYS, check_top_level, read_declarations,
-                                            read_header, read_subtrees)
+from executive.mission.declarations import (
+    HEADER_KEYS,
+    TOP_KEYS,
+    check_top_level,
+    read_declarations,
+    read_header,
+    read_subtrees,
+)
 from executive.mission.errors import MissionError, MissionErrors
 from executive.mission.limits import MAX_ERRORS, MAX_FILE_BYTES, FileTooBig, NotARegularFile, kib, read_bounded
 from executive.mission.model import Mission

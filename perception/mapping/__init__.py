@@ -5,8 +5,7 @@ footprint on the receiving side, in the planner's costmap (``skills/planning/cos
 """
 
 from perception.mapping.binning import BandConfig, FrameBins
-from perception.mapping.grids import (CountConfig, CountGrid, GrowingGrid, LogOddsConfig, LogOddsGrid,
-                                      MapFullError)
+from perception.mapping.grids import CountConfig, CountGrid, GrowingGrid, LogOddsConfig, LogOddsGrid, MapFullError
 from perception.mapping.mapper import Mapper, MapperConfig, MapperStats
 
 __all__ = [

@@ -18,7 +18,7 @@ from common.camera import Intrinsics, RgbdFrame
 from common.geometry import R_BODY_OPTICAL, make_transform, pose2d_from_camera
 from perception.slam.factory import make_tracker
 from perception.slam.rates import ZERO_RATES, AngularRates, RateEstimator
-from perception.slam.types import SlamInputError, TrackingState, TrackQuality, Tracker
+from perception.slam.types import SlamInputError, Tracker, TrackingState, TrackQuality
 
 # Until the floor is known the map is the first camera's frame turned to x forward, z up.
 T_MAP_SLAM_LEVEL = make_transform(R_BODY_OPTICAL, (0.0, 0.0, 0.0))

@@ -15,7 +15,7 @@ from typing import Iterable
 import numpy as np
 
 from common.geometry import invert_transform, quaternion_from_rotation, rotation_from_quaternion
-from perception.slam.types import TrackingState, TrackResult, Tracker
+from perception.slam.types import Tracker, TrackingState, TrackResult
 
 
 class TrajectoryError(ValueError):

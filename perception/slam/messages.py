@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from common.geometry import R_BODY_OPTICAL, fill_transform, pose2d_from_camera, ypr_from_rotation
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.geometry import R_BODY_OPTICAL, fill_transform, pose2d_from_camera, ypr_from_rotation
 from perception.slam.core import SlamOutput
 from perception.slam.rates import AngularRates
 from perception.slam.types import TrackingState

@@ -18,13 +18,11 @@ import numpy as np
 
 from common.camera import Intrinsics
 from common.geometry import invert_transform
-from perception.slam.features import (FrameFeatures, Matches, OrbExtractor, OrbParams,
-                                      brute_force_match, guided_match)
+from perception.slam.features import FrameFeatures, Matches, OrbExtractor, OrbParams, brute_force_match, guided_match
 from perception.slam.keyframes import Keyframe, KeyframeDatabase
 from perception.slam.pnp import PnpResult, solve_pnp
 from perception.slam.posegraph import Edge, optimise_pose_graph
-from perception.slam.types import (SlamInputError, TrackingState, TrackQuality, TrackResult,
-                                   validate_frame)
+from perception.slam.types import SlamInputError, TrackingState, TrackQuality, TrackResult, validate_frame
 
 
 @dataclass(frozen=True)

@@ -20,8 +20,14 @@ import numpy as np
 
 from common.camera import Intrinsics
 from common.geometry import invert_transform
-from perception.slam.types import (SlamBackendUnavailable, SlamInputError, TrackingState,
-                                   TrackQuality, TrackResult, validate_frame)
+from perception.slam.types import (
+    SlamBackendUnavailable,
+    SlamInputError,
+    TrackingState,
+    TrackQuality,
+    TrackResult,
+    validate_frame,
+)
 
 KNOWN_KEYS = {"vocabulary", "settings", "n_features", "scale_factor", "n_levels", "baseline_m",
               "th_depth", "fps"}

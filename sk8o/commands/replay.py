@@ -62,9 +62,9 @@ def _keyboard(replayer, done: threading.Event) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from bus import Bus, Node
-    from common.clock import ReplayClock
     from bus.node import install_signal_handlers
-    from bus.replay import ReplayError, ReplayOptions, Replayer
+    from bus.replay import Replayer, ReplayError, ReplayOptions
+    from common.clock import ReplayClock
 
     options = ReplayOptions(rate=args.rate, loop=args.loop, start_offset_s=args.start_offset,
                             duration_s=args.duration, topics=args.topics, exclude=args.exclude,

@@ -25,6 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from bus import Node
     from bus.node import install_signal_handlers
     from bus.recorder import Recorder
     from executive.mission import MissionErrors, load_mission
@@ -33,7 +34,6 @@ def run(args: argparse.Namespace) -> int:
     from perception.slam_node import SlamNode
     from robot.config import RobotConfigError, load_robot_config
     from robot.launch import RobotLaunchError, start_robot
-    from bus import Node
 
     try:
         mission = load_mission(args.mission, overrides=args.set)

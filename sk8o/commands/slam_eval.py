@@ -210,8 +210,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def run_vocab(args: argparse.Namespace) -> int:
-    from perception.slam.vocabulary import (VocabularyError, build_vocabulary, collect_descriptors,
-                                            write_dbow2_text)
+    from perception.slam.vocabulary import VocabularyError, build_vocabulary, collect_descriptors, write_dbow2_text
 
     try:
         colours = []

@@ -38,10 +38,9 @@ def run_topics(args: argparse.Namespace) -> int:
     import zenoh
 
     from bus import Bus
-    from bus_schemas.registry import TOPICS, split_key
-
     from bus.node import expected_encoding
     from bus_schemas import sk8o_msgs_pb2 as m
+    from bus_schemas.registry import TOPICS, split_key
 
     bus = Bus(bus_config_from_args(args))
     counts: dict[str, int] = defaultdict(int)

@@ -29,9 +29,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from skills.planning.inflation import inflate
-
 from common.gridmap import OCCUPIED, UNKNOWN, GridGeometry, classify
+from skills.planning.inflation import inflate
 from skills.planning.result import PlanningError
 
 ROBOT_RADIUS_M = 0.16

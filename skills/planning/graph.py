@@ -8,9 +8,9 @@ between are passable too, so no path cuts the corner of a blocked cell.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
-import math
 
 import numpy as np
 from scipy.sparse import csr_array

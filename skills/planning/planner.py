@@ -10,8 +10,13 @@ from scipy import ndimage
 
 from common.gridmap import FREE, OCCUPIED, GridGeometry, classify
 from skills.planning.inflation import clearance_cost, inflate
-from skills.planning.result import (PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PASS_THROUGH_INFERRED, PlanningError,
-                                    PlanResult)
+from skills.planning.result import (
+    PASS_AVOIDING_SHADOWS,
+    PASS_KNOWN_FREE,
+    PASS_THROUGH_INFERRED,
+    PlanningError,
+    PlanResult,
+)
 from skills.planning.search import plan_astar, plan_bfs
 from skills.planning.smoothing import prune_path
 

@@ -15,8 +15,14 @@ from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
 from common.gridmap import OutsideGridError
 from skills.planning.graph import STEP_CELLS, GridGraph, build_grid_graph, walk_predecessors
-from skills.planning.result import (PASS_AVOIDING_SHADOWS, PASS_KNOWN_FREE, PASS_NOT_OBSTACLE,
-                                    PASS_THROUGH_INFERRED, PlanningError, PlanResult)
+from skills.planning.result import (
+    PASS_AVOIDING_SHADOWS,
+    PASS_KNOWN_FREE,
+    PASS_NOT_OBSTACLE,
+    PASS_THROUGH_INFERRED,
+    PlanningError,
+    PlanResult,
+)
 
 
 def _check_request(blocked: np.ndarray, known_free: np.ndarray | None,

@@ -5,8 +5,8 @@ import queue
 import pytest
 
 from bus import Bus, Node, SimClock
-from common.clock import nanoseconds
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.clock import nanoseconds
 from robot.arbiter import INPUTS, ArbiterLimits, ArbiterNode, Mode
 
 TIMEOUT_S = 5.0

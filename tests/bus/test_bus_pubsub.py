@@ -6,10 +6,10 @@ import subprocess
 import threading
 
 from bus import Bus, BusConfig, Node, free_tcp_endpoint
-from bus.wait import wait_for_match
 from bus.node import encoding_for
-from bus_schemas.registry import topic
+from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
+from bus_schemas.registry import topic
 from tests.conftest import helper_cmd, python_env
 
 

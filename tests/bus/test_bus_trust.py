@@ -8,11 +8,11 @@ import threading
 import zenoh
 
 from bus import Node
-from common.clock import FUTURE_STAMP_TOLERANCE_S, WallClock, nanoseconds
 from bus.node import SKEW_WARN_S, encoding_for
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import topic
+from common.clock import FUTURE_STAMP_TOLERANCE_S, WallClock, nanoseconds
 
 
 class SkewedClock(WallClock):

@@ -12,9 +12,9 @@ import time
 import pytest
 
 from bus import Node, SimClock
-from common.clock import FUTURE_STAMP_TOLERANCE_S, OffsetWallClock, WallClock
 from bus.wait import wait_for_match, wait_for_node
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.clock import FUTURE_STAMP_TOLERANCE_S, OffsetWallClock, WallClock
 from sk8o.cli import build_parser
 from sk8o.commands.node import NODES
 from tests.conftest import python_env

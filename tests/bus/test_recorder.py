@@ -11,9 +11,9 @@ from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from bus import Node
-from common.recording import read_messages
 from bus.wait import wait_for_match, wait_for_node
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.recording import read_messages
 from tests.conftest import python_env
 
 TOPICS = ("cmd/auto", "executive/tree", "executive/command")

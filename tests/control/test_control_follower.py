@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from skills.control import CarrotFollower, FollowerError, FollowerParams, Polyline
 from sim.dynamics import Sk8oDynamics
 from sim.profiles import PROFILES
+from skills.control import CarrotFollower, FollowerError, FollowerParams, Polyline
 
 DT_S = 1.0 / 15.0
 STRAIGHT = np.array([[0.0, 0.0], [5.0, 0.0]])

@@ -8,10 +8,10 @@ import threading
 import numpy as np
 
 from bus import Node, SimClock
-from common.geometry import quaternion_from_rotation, rotation_from_ypr
-from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, grid_to_msg
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.geometry import quaternion_from_rotation, rotation_from_ypr
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, grid_to_msg
 from executive.mission import load_mission_text
 from executive.node import ExecutiveNode
 

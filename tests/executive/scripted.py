@@ -7,9 +7,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bus_schemas import sk8o_msgs_pb2 as m
 from common.gridmap import GridGeometry, grid_to_msg, msg_to_grid
 from common.received import Received
-from bus_schemas import sk8o_msgs_pb2 as m
 from executive.mission import load_mission_text
 from executive.runtime import Executive, TickResult
 from skills.inputs import GridView, InputSnapshot

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import re
-
 import math
+import re
 
 import numpy as np
 import pytest
 
-from common.gridmap import LOGODDS_MAX
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.gridmap import LOGODDS_MAX
 from tests.executive.harness import ExecutiveHarness, node_status, open_room
 
 S = m.MissionStatus

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from common.gridmap import MAX_GRID_CELLS, BadGridError, GridGeometry, grid_to_msg, msg_to_grid
 from bus.wait import wait_for_match
+from common.gridmap import MAX_GRID_CELLS, BadGridError, GridGeometry, grid_to_msg, msg_to_grid
 from tests.executive.harness import ExecutiveHarness, open_room
 
 

@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from common.received import Received
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.received import Received
 from executive.mission import load_mission_text
 from executive.runtime import Executive, TickResult
 from skills.goal_range import GOAL_LIMIT_M, goal_problem

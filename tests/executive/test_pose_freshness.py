@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 
+from bus_schemas import sk8o_msgs_pb2 as m
 from common.clock import FUTURE_STAMP_TOLERANCE_S
 from common.received import Received
-from bus_schemas import sk8o_msgs_pb2 as m
 from skills.inputs import InputSnapshot
 from tests.executive.harness import open_room
 from tests.executive.scripted import PERIOD_S, ScriptedRobot, node

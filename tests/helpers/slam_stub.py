@@ -6,8 +6,8 @@ Usage: slam_stub.py ENDPOINT CLOCK_AHEAD_S — its clock (and so every stamp) ru
 import sys
 
 from bus import Bus, BusConfig, Node
-from common.clock import WallClock, nanoseconds
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.clock import WallClock, nanoseconds
 
 
 class AheadClock(WallClock):

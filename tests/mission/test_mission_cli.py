@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
+from executive.mission import load_mission
 from executive.mission.schema import mission_schema_text
 from executive.show import GraphvizMissing, render_tree, to_dot, write_png
-from executive.mission import load_mission
 from sk8o.commands import schema as schema_cmd
 from sk8o.commands import show as show_cmd
 from sk8o.commands import validate as validate_cmd

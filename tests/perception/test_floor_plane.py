@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 import pytest
+from synthetic_depth import T_world_camera_at, render_depth
 
 from common.camera import D455_640x480
 from common.geometry import invert_transform
 from perception.floor import FloorAverager, FloorNotFoundError, average_floor, estimate_floor
-from synthetic_depth import T_world_camera_at, render_depth
 
 INTR = D455_640x480.scaled(320, 240)
 

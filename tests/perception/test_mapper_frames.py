@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
+from synthetic_depth import T_world_camera_at, frame_of, render_depth
 
 from common.camera import D455_640x480
 from common.geometry import invert_transform
 from common.gridmap import OCCUPIED, classify
 from perception.floor import estimate_floor
 from perception.mapping import Mapper, MapperConfig
-from synthetic_depth import T_world_camera_at, frame_of, render_depth
 
 INTR = D455_640x480.scaled(320, 240)
 BOXES = [(3.0, -3.0, 0.0, 3.2, 3.0, 2.0), (1.5, 0.4, 0.0, 1.6, 0.5, 0.5)]

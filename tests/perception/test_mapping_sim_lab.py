@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 import scipy.ndimage as ndi
+from synthetic_depth import T_world_camera_at
 
 from common.camera import D455_640x480
 from common.geometry import invert_transform
@@ -16,7 +17,6 @@ from perception.floor import FloorAverager, FloorNotFoundError, estimate_floor
 from perception.mapping import Mapper, MapperConfig
 from sim.render import Renderer
 from sim.world import Cylinder, ShinyPatch, load_world
-from synthetic_depth import T_world_camera_at
 
 INTR = D455_640x480.scaled(320, 240)
 CAMERA_HEIGHT_M = 0.45

@@ -7,11 +7,11 @@ import threading
 
 import numpy as np
 import pytest
+from synthetic_depth import T_world_camera_at, frame_of, render_depth
 
 from common.camera import D455_640x480
 from common.gridmap import OCCUPIED, classify, msg_to_grid
 from perception.core import PerceptionConfig, PerceptionCore
-from synthetic_depth import T_world_camera_at, frame_of, render_depth
 
 INTR = D455_640x480.scaled(160, 120)
 WALL = [(2.0, -3.0, 0.0, 2.2, 3.0, 2.0)]
@@ -79,11 +79,11 @@ def test_grid_message_decodes_to_the_mapped_grid() -> None:
 
 
 def test_node_maps_frames_from_the_bus_and_obeys_pause(tmp_path) -> None:
-    from common.clock import SimClock
     from bus.config import BusConfig
-    from common.geometry import quaternion_from_rotation
     from bus.node import Bus, Node
     from bus_schemas import sk8o_msgs_pb2 as m
+    from common.clock import SimClock
+    from common.geometry import quaternion_from_rotation
     from perception.node import PerceptionNode
     from perception.sources import frame_to_msg
 

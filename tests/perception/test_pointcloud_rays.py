@@ -6,12 +6,12 @@ import math
 
 import numpy as np
 import pytest
+from synthetic_depth import T_world_camera_at, render_depth
 
 from common.camera import D455_640x480
 from common.geometry import invert_transform
 from perception.mapping.binning import project_depth
 from perception.pointcloud import RayTable, backproject, height_band_mask, map_points
-from synthetic_depth import T_world_camera_at, render_depth
 
 INTR = D455_640x480.scaled(160, 120)
 

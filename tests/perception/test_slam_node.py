@@ -7,10 +7,10 @@ import threading
 import numpy as np
 
 from bus import Node
-from common.camera import D455_640x480, frame_to_msg
-from common.geometry import invert_transform, quaternion_from_rotation
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.camera import D455_640x480, frame_to_msg
+from common.geometry import invert_transform, quaternion_from_rotation
 from perception.floor import estimate_floor
 from perception.slam_node import SlamNode
 from sim.dynamics import Sk8oDynamics

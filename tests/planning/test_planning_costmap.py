@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
+from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, classify
 from skills.planning import PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, plan_path
 from skills.planning.costmap import CostmapConfig, build_costmap, infer_walls
 from skills.planning.result import PASS_AVOIDING_SHADOWS, PASS_THROUGH_INFERRED
-from common.gridmap import classify
 
 GEOMETRY = GridGeometry(0.1, 80, 80, -1.0, -4.0)  # x -1..7, y -4..4
 

@@ -1,11 +1,11 @@
 """Property tests on random grids: every path is connected, 8-neighbour and clear of obstacles."""
 
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from planning_reference_bfs import reference_moves
 
 from skills.planning import inflate, plan_astar, plan_bfs, prune_path, segments_clear
-
-from planning_reference_bfs import reference_moves
 
 
 @st.composite

@@ -2,12 +2,10 @@
 
 import numpy as np
 import pytest
+from planning_reference_bfs import reference_moves
 
 from common.gridmap import OutsideGridError
-from skills.planning import (PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, octile_cells, path_length_cells,
-                             plan_astar, plan_bfs)
-
-from planning_reference_bfs import reference_moves
+from skills.planning import PASS_KNOWN_FREE, PASS_NOT_OBSTACLE, octile_cells, path_length_cells, plan_astar, plan_bfs
 
 
 def maze(rows: list[str]) -> np.ndarray:

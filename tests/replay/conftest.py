@@ -6,9 +6,8 @@ inputs (debug.synthetic), written in the order a live run writes them.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import shutil
+from pathlib import Path
 
 import pytest
 

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import threading
 
-from bus.node import Node
-from common.recording import read_messages
-from bus.replay import ReplayError, ReplayOptions, Replayer
-from bus_schemas import sk8o_msgs_pb2 as m
-
 from bus_collect import Collected  # noqa: E402 - tests/replay is on sys.path (rootdir conftest)
+
+from bus.node import Node
+from bus.replay import Replayer, ReplayError, ReplayOptions
+from bus_schemas import sk8o_msgs_pb2 as m
+from common.recording import read_messages
 
 
 def recorded(path, start_s: float, duration_s: float):
@@ -100,8 +100,8 @@ def test_replay_rejects_a_non_positive_rate(bus, mission_recording):
 
 
 def test_node_on_replayed_time_follows_the_recorded_clock(bus_pair, mission_recording):
-    from common.clock import ReplayClock
     from bus.replay import follow_clock
+    from common.clock import ReplayClock
 
     listener, talker = bus_pair
     clock = ReplayClock()

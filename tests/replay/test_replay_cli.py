@@ -5,10 +5,10 @@ from __future__ import annotations
 import subprocess
 import sys
 
+from bus_collect import Collected  # noqa: E402 - tests/replay is on sys.path (rootdir conftest)
+
 from common.recording import read_messages
 from tests.conftest import python_env
-
-from bus_collect import Collected  # noqa: E402 - tests/replay is on sys.path (rootdir conftest)
 
 
 def test_sk8o_replay_delivers_the_selected_topic_and_interval(bus, mission_recording):

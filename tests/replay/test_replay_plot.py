@@ -5,7 +5,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from debug.plot import GOAL_BGR, LOST_BGR, OCCUPIED_BGR, PAUSE_BGR, SLAM_BGR, TRUTH_BGR, render_run, PLOT_TOPICS
+from debug.plot import GOAL_BGR, LOST_BGR, OCCUPIED_BGR, PAUSE_BGR, PLOT_TOPICS, SLAM_BGR, TRUTH_BGR, render_run
 from debug.scan import scan
 from sk8o.cli import main as sk8o
 

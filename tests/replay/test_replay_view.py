@@ -6,12 +6,11 @@ import json
 import threading
 from pathlib import Path
 
+from foxglove_client import collect  # noqa: E402 - tests/replay is on sys.path (rootdir conftest)
 from foxglove_schemas_protobuf.Grid_pb2 import Grid
 from foxglove_schemas_protobuf.PoseInFrame_pb2 import PoseInFrame
 
 from debug.view import POSE_TOPIC, TREE_TEXT_TOPIC, FoxgloveView, serve_live
-
-from foxglove_client import collect  # noqa: E402 - tests/replay is on sys.path (rootdir conftest)
 
 
 def test_view_of_a_recording_advertises_and_streams_grid_pose_and_tree(mission_recording):

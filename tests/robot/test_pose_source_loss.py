@@ -4,15 +4,14 @@ a fooled executive still commanding. Real processes, real Zenoh, real LCM, live 
 from __future__ import annotations
 
 import subprocess
-import sys
 import time
 
 import pytest
 
 from bus import Node
-from common.clock import FUTURE_STAMP_TOLERANCE_S
 from bus.wait import wait_for_node
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.clock import FUTURE_STAMP_TOLERANCE_S
 from robot.arbiter import ArbiterNode
 from robot.bridge import LcmBridge, LcmChannels
 from tests.conftest import helper_cmd, python_env

@@ -14,13 +14,21 @@ import lcm
 import pytest
 
 from bus import Node
-from common.recording import McapRecordingWriter
 from bus.wait import wait_for_match, wait_for_node
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t, motion_ref_t, robot_state_t
+from common.recording import McapRecordingWriter
 from robot.arbiter import ArbiterNode
-from robot.bridge import (BridgeCore, JoystickScale, LcmBridge, LcmChannels, ReferenceScale, ScaleConfigError,
-                          joystick_to_manual, state_to_msg)
+from robot.bridge import (
+    BridgeCore,
+    JoystickScale,
+    LcmBridge,
+    LcmChannels,
+    ReferenceScale,
+    ScaleConfigError,
+    joystick_to_manual,
+    state_to_msg,
+)
 from tests.conftest import python_env
 from tests.robot.lcm_kit import LcmCollector, check_lcm_loopback, private_lcm_url
 

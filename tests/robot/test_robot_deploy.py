@@ -145,8 +145,8 @@ def test_robot_and_executive_processes_exchange_over_a_router_in_client_mode(tmp
 def test_started_stack_records_the_lcm_link_into_a_given_writer_and_closes_with_zero(tmp_path):
     from mcap.reader import make_reader
 
-    from common.recording import McapRecordingWriter
     from bus_schemas.lcm_gen.sk8o_lcm import motion_ref_t
+    from common.recording import McapRecordingWriter
 
     url = private_lcm_url()
     check_lcm_loopback(url)

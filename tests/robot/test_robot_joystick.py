@@ -8,8 +8,17 @@ import numpy as np
 import pytest
 
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t
-from robot.joystick import JS_AXIS, JS_BUTTON, JS_EVENT, JS_INIT, JoystickError, JoystickMapping, JoystickReader, \
-    PadState, to_message
+from robot.joystick import (
+    JS_AXIS,
+    JS_BUTTON,
+    JS_EVENT,
+    JS_INIT,
+    JoystickError,
+    JoystickMapping,
+    JoystickReader,
+    PadState,
+    to_message,
+)
 from tests.robot.lcm_kit import LcmCollector, check_lcm_loopback, private_lcm_url
 
 

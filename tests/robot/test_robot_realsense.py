@@ -17,8 +17,16 @@ except ImportError as exc:
 from bus import Node
 from common.camera import D455_640x480
 from common.camera import frame_from_msg as msg_to_frame
-from robot.realsense import (CameraLostError, NoCameraError, RealSenseNode, RealSenseSettings, RealSenseSource,
-                             UsbLinkError, check_usb_link, depth_to_mm)
+from robot.realsense import (
+    CameraLostError,
+    NoCameraError,
+    RealSenseNode,
+    RealSenseSettings,
+    RealSenseSource,
+    UsbLinkError,
+    check_usb_link,
+    depth_to_mm,
+)
 from robot.realsense_recording import write_recording
 from sim.render import Renderer
 from sim.render_view import camera_pose_at

@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 
 from bus import BusConfig
-from common.recording import read_messages
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.recording import read_messages
 from sim.scenario import CameraCover, ScenarioConfig, run_scenario
 from tests.scenarios.safety import safety_violations
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import threading
 from collections import defaultdict
-from pathlib import Path
 
 import pytest
 import yaml

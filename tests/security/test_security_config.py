@@ -4,7 +4,6 @@ the shipped policy covering every topic, and the deploy/secure examples loading 
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 import zenoh

@@ -16,8 +16,8 @@ from pathlib import Path
 import pytest
 
 from bus import BusConfig
-from common.recording import read_messages
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.recording import read_messages
 from sim.scenario import CONTACT_STOP_S, PERIOD_S, ScenarioConfig, run_scenario
 from sk8o.cli import main as sk8o
 from tests.conftest import python_env

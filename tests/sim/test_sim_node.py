@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 
 from bus import Bus, BusConfig, Node, free_tcp_endpoint
-from common.camera import D455_640x480
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
-from common.camera import frame_to_msg
+from common.camera import D455_640x480, frame_to_msg
 from sim.node import SimCore, SimNode, robot_state_msg, truth_to_msg
 from sim.world import load_world
 

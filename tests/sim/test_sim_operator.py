@@ -17,9 +17,9 @@ from pathlib import Path
 import pytest
 
 from bus import Bus, BusConfig, Node
-from common.recording import read_messages
 from bus.wait import wait_for_match
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.recording import read_messages
 from sim.scenario import ScenarioConfig, ScenarioRunner
 from tests.conftest import python_env
 

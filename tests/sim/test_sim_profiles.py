@@ -1,11 +1,10 @@
 import math
 
-import cv2
 import numpy as np
 import pytest
 
 from common.camera import D455_640x480
-from common.geometry import invert_transform, make_transform, rotation_from_ypr
+from common.geometry import make_transform, rotation_from_ypr
 from sim.profiles import PROFILES, generate_sequence, l_4m_3m
 from sim.tum import TumFormatError, read_tum, write_tum
 from sim.world import load_world

@@ -7,8 +7,13 @@ import pytest
 
 from common.camera import D455_640x480
 from perception.slam.types import SlamBackendUnavailable, TrackingState
-from perception.slam.vocabulary import (VocabularyError, build_vocabulary, collect_descriptors,
-                                        read_dbow2_header, write_dbow2_text)
+from perception.slam.vocabulary import (
+    VocabularyError,
+    build_vocabulary,
+    collect_descriptors,
+    read_dbow2_header,
+    write_dbow2_text,
+)
 from sk8o.commands.slam_eval import evaluate, sim_frames
 
 SMALL = D455_640x480.scaled(320, 240)
@@ -85,10 +90,10 @@ def test_slam_eval_command_rejects_a_malformed_sequence(capsys):
 
 
 def test_slam_eval_scores_a_recording_with_camera_frames_and_truth(tmp_path, capsys):
+    from bus_schemas import sk8o_msgs_pb2 as m
     from common.camera import frame_to_msg
     from common.geometry import fill_transform
     from common.recording import McapRecordingWriter
-    from bus_schemas import sk8o_msgs_pb2 as m
     from sim.profiles import generate_sequence
     from sim.world import load_world
     from sk8o.cli import main

@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 from common.geometry import R_BODY_OPTICAL, invert_transform, make_transform, rot_x, rot_y, rot_z
-from perception.slam.evaluate import (TrajectoryError, ate_rmse_m, read_tum, rpe, umeyama_alignment,
-                                      write_tum)
+from perception.slam.evaluate import TrajectoryError, ate_rmse_m, read_tum, rpe, umeyama_alignment, write_tum
 from perception.slam.features import hamming, sample_depth_m
 from perception.slam.posegraph import Edge, PoseGraphError, optimise_pose_graph
 from perception.slam.rates import RateEstimator

@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
+from slam_synthetic import arc_poses, render, small_intrinsics, straight_poses
 
 from common.camera import RgbdFrame
 from common.geometry import invert_transform
 from perception.slam import SlamCore, SlamInputError, TrackingState, make_tracker
 from perception.slam.orb_tracker import OrbTracker, OrbTrackerConfig
 from perception.slam.types import SlamBackendUnavailable, Tracker
-from slam_synthetic import arc_poses, render, small_intrinsics, straight_poses
 
 INTRINSICS = small_intrinsics(320, 240)
 
