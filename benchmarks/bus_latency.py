@@ -103,6 +103,7 @@ def sender(endpoint: str, mode: str, kind: str, count: int, rate_hz: float | Non
         listener = zpub.declare_matching_listener(lambda s: matched.set() if s.matching else None)
         if not zpub.matching_status.matching:
             matched.wait(10)
+        listener.undeclare()  # only needed for the wait above (as in bus.wait.wait_for_match)
 
         def send() -> None:  # raw: the same protobuf bytes behind an 8-byte send time
             zpub.put(struct.pack("<q", time.monotonic_ns()) + msg.SerializeToString())
@@ -153,7 +154,8 @@ def main() -> None:
         rows.append(run_case(mode, "depthmax", FRAME_COUNT, None))
     print(f"{'case':<12} {'path':<6} {'n':>5} {'p50 ms':>8} {'p99 ms':>8} {'msg/s':>9}")
     for r in rows:
-        print(f"{r['kind']:<12} {r['mode']:<6} {r['n']:>5} {r['p50_ms']:>8.3f} {r['p99_ms']:>8.3f} {r['rate_hz']:>9.1f}")
+        print(f"{r['kind']:<12} {r['mode']:<6} {r['n']:>5} {r['p50_ms']:>8.3f} {r['p99_ms']:>8.3f} "
+              f"{r['rate_hz']:>9.1f}")
     get = {(r["mode"], r["kind"]): r for r in rows}
     overhead = get[("sk8o", "pose")]["p50_ms"] / get[("raw", "pose")]["p50_ms"] - 1.0
     d15 = get[("sk8o", "depth15hz")]

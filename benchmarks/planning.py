@@ -89,13 +89,12 @@ def main() -> None:
     for size, repeats, py_repeats in ((200, 30, 5), (1000, 5, 1)):
         blocked = inflate(solvable_world(size), 2)
         start, goal = (1, 1), (size - 2, size - 2)
-        bfs_ms, bfs = timed_ms(lambda: plan_bfs(blocked, None, start, goal), repeats)
-        two_ms, two = timed_ms(lambda: plan_bfs(blocked, ~blocked, start, goal), repeats)
-        astar_ms, astar = timed_ms(lambda: plan_astar(blocked, None, start, goal), repeats)
-        py_ms, py_cells = timed_ms(lambda: python_bfs(blocked, start, goal), py_repeats)
+        bfs_ms, bfs = timed_ms(lambda b=blocked, s=start, g=goal: plan_bfs(b, None, s, g), repeats)
+        two_ms, two = timed_ms(lambda b=blocked, s=start, g=goal: plan_bfs(b, ~b, s, g), repeats)
+        astar_ms, astar = timed_ms(lambda b=blocked, s=start, g=goal: plan_astar(b, None, s, g), repeats)
+        py_ms, py_cells = timed_ms(lambda b=blocked, s=start, g=goal: python_bfs(b, s, g), py_repeats)
         if not bfs.ok or py_cells != len(bfs.cells):
             raise SystemExit(f"{size}: BFS disagrees with the baseline ({len(bfs.cells)} vs {py_cells})")
-        coverage = blocked.mean()
         rows += [
             (f"{size}x{size}", "bfs (csgraph)", bfs_ms, len(bfs.cells), bfs.length_cells, bfs.pass_used),
             (f"{size}x{size}", "bfs two-pass", two_ms, len(two.cells), two.length_cells, two.pass_used),
@@ -111,7 +110,7 @@ def main() -> None:
     start_xy = geometry.centre_of(1, 1)
     goal_xy = geometry.centre_of(198, 198)
     for planner in ("bfs", "astar"):
-        ms, res = timed_ms(lambda: plan_path(grid, geometry, start_xy, goal_xy, planner=planner), 20)
+        ms, res = timed_ms(lambda p=planner: plan_path(grid, geometry, start_xy, goal_xy, planner=p), 20)
         rows.append(("200x200", f"plan_path {planner}", ms, len(res.path_xy), res.length_m / 0.1,
                      res.pass_used))
 

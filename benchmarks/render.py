@@ -87,7 +87,8 @@ def main() -> None:
               f"{r['valid']:>11.0%} {r['orb']:>6.0f}")
     print()
     lock = [lockstep_speed(name, args.sim_seconds) for name in ("lab", "hall")]
-    print(f"{'world':<10} {'steps':>6} {'sim s':>7} {'wall s':>7} {'ms/step':>8} {'x real time':>12}   (320x240 lockstep)")
+    print(f"{'world':<10} {'steps':>6} {'sim s':>7} {'wall s':>7} {'ms/step':>8} {'x real time':>12}"
+          "   (320x240 lockstep)")
     for r in lock:
         print(f"{r['world']:<10} {r['steps']:>6} {r['sim_s']:>7.1f} {r['wall_s']:>7.2f} {r['ms_per_step']:>8.1f} "
               f"{r['x_real_time']:>12.1f}")
@@ -95,7 +96,8 @@ def main() -> None:
     slowest = min(lock, key=lambda r: r["x_real_time"])
     print(f"render 640x480 lab {by['lab']['median_ms']:.1f} ms (goal <= {GOAL_FRAME_MS:.0f}) | "
           f"hall {by['hall']['median_ms']:.1f} ms (goal <= {GOAL_FRAME_MS:.0f}) | "
-          f"lockstep 320x240 {slowest['x_real_time']:.1f}x real time ({slowest['world']}, goal >= {GOAL_LOCKSTEP_X:.0f}x)")
+          f"lockstep 320x240 {slowest['x_real_time']:.1f}x real time "
+          f"({slowest['world']}, goal >= {GOAL_LOCKSTEP_X:.0f}x)")
 
 
 if __name__ == "__main__":

@@ -30,9 +30,8 @@ def drive(law: str, path: np.ndarray, seed: int, max_s: float = 180.0) -> dict:
     state = dynamics.state
     line = Polyline(path)
     errors = []
-    steps = 0
     done = False
-    for steps in range(int(max_s / DT_S)):
+    for _ in range(int(max_s / DT_S)):
         cmd = follower.update((state.x, state.y, state.yaw), path, DT_S)
         if cmd.done:
             done = True
@@ -41,7 +40,7 @@ def drive(law: str, path: np.ndarray, seed: int, max_s: float = 180.0) -> dict:
         errors.append(abs(line.project(np.array([state.x, state.y])).cross_track_m))
     e = np.array(errors)
     return {"max_m": float(e.max()), "rms_m": float(math.sqrt(np.mean(e**2))),
-            "time_s": steps * DT_S, "done": done,
+            "time_s": len(errors) * DT_S, "done": done,  # one error per simulated step
             "goal_m": float(np.hypot(state.x - path[-1, 0], state.y - path[-1, 1]))}
 
 

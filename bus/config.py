@@ -286,7 +286,7 @@ class BusConfig:
 
     def connect_endpoints(self) -> list[str]:
         eps = list(self.connect)
-        if self.uses_rendezvous():
+        if self.uses_rendezvous() and self.rendezvous is not None:  # the first implies the second
             eps.append(self.rendezvous)
         return eps
 

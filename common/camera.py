@@ -8,8 +8,12 @@ millimetres (H, W) with 0 meaning "no measurement".
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from bus_schemas import sk8o_msgs_pb2
 
 
 @dataclass(frozen=True)
@@ -70,7 +74,7 @@ class RgbdFrame:
     intrinsics: Intrinsics
     stamp_ns: int
     frame_index: int = 0
-    meta: dict = field(default_factory=dict)
+    meta: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.depth_mm.dtype != np.uint16:
@@ -90,7 +94,7 @@ class BadFrameError(ValueError):
 DEPTH_SCALE_M = 0.001  # the bus carries depth in millimetres
 
 
-def frame_to_msg(frame: RgbdFrame, source: str = "sim", frame_id: str = "camera"):
+def frame_to_msg(frame: RgbdFrame, source: str = "sim", frame_id: str = "camera") -> sk8o_msgs_pb2.RgbdFrame:
     """Pack a frame for `camera/rgbd`; ``source`` is "realsense", "sim" or "replay"."""
     from bus_schemas import sk8o_msgs_pb2 as m
 
@@ -113,7 +117,7 @@ def frame_to_msg(frame: RgbdFrame, source: str = "sim", frame_id: str = "camera"
     return msg
 
 
-def frame_from_msg(msg) -> RgbdFrame:
+def frame_from_msg(msg: sk8o_msgs_pb2.RgbdFrame) -> RgbdFrame:
     """Unpack `camera/rgbd`; depth in another scale is converted to millimetres."""
     k = msg.intrinsics
     w, h = int(k.width), int(k.height)

@@ -43,7 +43,7 @@ class Clock(ABC):
         """
 
 
-    def wake(self) -> None:
+    def wake(self) -> None:  # noqa: B027 - optional hook, intentionally a no-op by default (live time)
         """Wake every waiter so it can notice a stop request (no-op for live time)."""
 
 

@@ -9,8 +9,13 @@ z-y-x), and angles are radians everywhere.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from bus_schemas import sk8o_msgs_pb2
 
 # Camera optical frame (x right, y down, z forward) expressed in a REP-103 body frame
 # (x forward, y left, z up): the rotation that takes optical coordinates to body coordinates.
@@ -41,17 +46,17 @@ def invert_transform(T: np.ndarray) -> np.ndarray:
     return Ti
 
 
-def rot_z(angle_rad: float) -> np.ndarray:
+def rot_z(angle_rad: float) -> NDArray[np.float64]:
     c, s = math.cos(angle_rad), math.sin(angle_rad)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def rot_y(angle_rad: float) -> np.ndarray:
+def rot_y(angle_rad: float) -> NDArray[np.float64]:
     c, s = math.cos(angle_rad), math.sin(angle_rad)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def rot_x(angle_rad: float) -> np.ndarray:
+def rot_x(angle_rad: float) -> NDArray[np.float64]:
     c, s = math.cos(angle_rad), math.sin(angle_rad)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
@@ -151,7 +156,7 @@ def rodrigues_align(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.eye(3) + K + K @ K * ((1.0 - c) / (s * s))
 
 
-def skew(v: np.ndarray) -> np.ndarray:
+def skew(v: np.ndarray) -> NDArray[np.float64]:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
@@ -166,13 +171,13 @@ def pose2d_from_camera(T_map_camera: np.ndarray) -> tuple[float, float, float]:
     return float(T_map_camera[0, 3]), float(T_map_camera[1, 3]), yaw
 
 
-def fill_transform(msg, T: np.ndarray) -> None:
+def fill_transform(msg: sk8o_msgs_pb2.Transform, T: np.ndarray) -> None:
     """Write a 4x4 transform into a bus `Transform` message (translation + unit quaternion)."""
     msg.translation.x, msg.translation.y, msg.translation.z = (float(v) for v in T[:3, 3])
     msg.rotation.x, msg.rotation.y, msg.rotation.z, msg.rotation.w = quaternion_from_rotation(T[:3, :3])
 
 
-def transform_from_msg(msg) -> np.ndarray:
+def transform_from_msg(msg: sk8o_msgs_pb2.Transform) -> np.ndarray:
     """4x4 transform of a bus `Transform` message; ValueError when it carries no rotation."""
     r = msg.rotation
     if r.x == r.y == r.z == r.w == 0.0:

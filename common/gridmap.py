@@ -10,8 +10,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, overload
 
 import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from foxglove_schemas_protobuf.Grid_pb2 import Grid
 
 
 class OutsideGridError(ValueError):
@@ -42,19 +47,34 @@ class GridGeometry:
     def shape(self) -> tuple[int, int]:
         return (self.height, self.width)
 
-    def cell_of(self, x_m, y_m):
+    @overload
+    def cell_of(self, x_m: float, y_m: float) -> tuple[np.int64, np.int64]: ...
+    @overload
+    def cell_of(self, x_m: np.ndarray, y_m: np.ndarray) -> tuple[NDArray[np.int64], NDArray[np.int64]]: ...
+    def cell_of(self, x_m: float | np.ndarray, y_m: float | np.ndarray
+                ) -> tuple[np.int64, np.int64] | tuple[NDArray[np.int64], NDArray[np.int64]]:
         """(row, col) integer indices of map points; arrays in, arrays out. No bounds check."""
         col = np.floor((np.asarray(x_m) - self.origin_x_m) / self.cell_size_m).astype(np.int64)
         row = np.floor((np.asarray(y_m) - self.origin_y_m) / self.cell_size_m).astype(np.int64)
         return row, col
 
-    def centre_of(self, row, col):
+    @overload
+    def centre_of(self, row: int | np.integer[Any], col: int | np.integer[Any]) -> tuple[float, float]: ...
+    @overload
+    def centre_of(self, row: np.ndarray, col: np.ndarray) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+    def centre_of(self, row: int | np.integer[Any] | np.ndarray, col: int | np.integer[Any] | np.ndarray
+                  ) -> tuple[float, float] | tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Map (x, y) of cell centres."""
         x = self.origin_x_m + (np.asarray(col) + 0.5) * self.cell_size_m
         y = self.origin_y_m + (np.asarray(row) + 0.5) * self.cell_size_m
         return x, y
 
-    def contains(self, row, col):
+    @overload
+    def contains(self, row: int | np.integer[Any], col: int | np.integer[Any]) -> np.bool_: ...
+    @overload
+    def contains(self, row: np.ndarray, col: np.ndarray) -> NDArray[np.bool_]: ...
+    def contains(self, row: int | np.integer[Any] | np.ndarray, col: int | np.integer[Any] | np.ndarray
+                 ) -> np.bool_ | NDArray[np.bool_]:
         row = np.asarray(row)
         col = np.asarray(col)
         return (row >= 0) & (row < self.height) & (col >= 0) & (col < self.width)
@@ -95,7 +115,7 @@ def classify(log_odds: np.ndarray, occupied_above: float = OCCUPIED_ABOVE,
     return out
 
 
-def grid_to_msg(log_odds: np.ndarray, geometry: GridGeometry, stamp_ns: int, frame_id: str = "map"):
+def grid_to_msg(log_odds: np.ndarray, geometry: GridGeometry, stamp_ns: int, frame_id: str = "map") -> Grid:
     """foxglove.Grid carrying a float32 log-odds array laid out as ``geometry`` says."""
     from foxglove_schemas_protobuf.Grid_pb2 import Grid
     from foxglove_schemas_protobuf.PackedElementField_pb2 import PackedElementField
@@ -131,7 +151,7 @@ MAX_CELL_SIZE_M = 2.0
 MAX_ORIGIN_M = 10_000.0
 
 
-def check_grid_geometry(msg) -> None:
+def check_grid_geometry(msg: Grid) -> None:
     """BadGridError unless the message's size, cell size, origin and orientation are sane."""
     width = msg.column_count
     cells = len(msg.data) // 4
@@ -151,7 +171,7 @@ def check_grid_geometry(msg) -> None:
         raise BadGridError(f"grid of {width} columns is above the limit of {MAX_GRID_CELLS} cells")
 
 
-def msg_to_grid(msg) -> tuple[np.ndarray, GridGeometry]:
+def msg_to_grid(msg: Grid) -> tuple[np.ndarray, GridGeometry]:
     """Inverse of :func:`grid_to_msg`; raises :class:`BadGridError` on an inconsistent or insane message."""
     check_grid_geometry(msg)
     fields = {f.name: f for f in msg.fields}

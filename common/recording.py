@@ -108,20 +108,20 @@ class McapRecordingWriter:
         """Close the open chunk and push it to the OS, so a crash from now on cannot lose it."""
         with self._lock:
             if not self._finished:
-                self._writer.flush()
+                self._writer.flush()  # type: ignore[no-untyped-call]  # mcap's Writer.flush is unannotated
 
     def finish(self) -> None:
         with self._lock:
             if self._finished:
                 return
             self._finished = True
-            self._writer.finish()
+            self._writer.finish()  # type: ignore[no-untyped-call]  # mcap's Writer.finish is unannotated
             self._file.close()
 
     def __enter__(self) -> "McapRecordingWriter":
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.finish()
 
 
@@ -233,7 +233,7 @@ def recover(broken: str | Path, fixed: str | Path) -> dict[str, int]:
             writer.add_message(new_channel[record.channel_id], record.log_time, record.data,
                                record.publish_time, record.sequence)
             kept += 1
-    writer.finish()
+    writer.finish()  # type: ignore[no-untyped-call]  # mcap's Writer.finish is unannotated
     out.close()
     return {"messages": kept, "channels": len(channels), "schemas": len(schemas)}
 

@@ -89,7 +89,7 @@ def _pose(messages, until_ns: int) -> tuple[float, float, float] | None:
 
 def _layers_image(costmap: Costmap, rows: slice, cols: slice, px: int) -> np.ndarray:
     cls = costmap.classes[rows, cols]
-    img = np.empty(cls.shape + (3,), dtype=np.uint8)
+    img: np.ndarray = np.empty(cls.shape + (3,), dtype=np.uint8)  # numpy's stubs get this shape wrong
     img[:] = COLOURS["unknown"]
     img[cls == FREE] = COLOURS["seen free"]
     img[costmap.shadow[rows, cols]] = COLOURS["unseen shadow (avoided)"]
@@ -140,7 +140,8 @@ def draw_costmap_at(recording: Path, t_s: float, out: Path, window_m: float = 6.
 
     def to_px(xy) -> np.ndarray:
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        return np.stack([(xy[:, 0] - x_left) * scale, height - (xy[:, 1] - y_bottom) * scale], axis=1).round().astype(np.int32)
+        px = np.stack([(xy[:, 0] - x_left) * scale, height - (xy[:, 1] - y_bottom) * scale], axis=1)
+        return px.round().astype(np.int32)
 
     for mark in marks:
         cv2.drawMarker(img, tuple(to_px(mark)[0]), COLOURS["marked after a stall"], cv2.MARKER_TILTED_CROSS, 10, 2)

@@ -26,8 +26,8 @@ def table(summaries: Iterable[dict], title: str = "node") -> list[str]:
     lines = [f"{title:<20} {'published':>9} {'received':>9} {'malformed':>9} {'wrong type':>10} {'future':>7} "
              f"{'refused':>8} {'cb errors':>9} {'overruns':>8} {'max skew s':>10}"]
     for d in summaries:
-        lines.append(f"{d['node'][:20]:<20} {d['published']:>9} {d['received']:>9} {d['malformed']:>9} {d['wrong_type']:>10} "
-                     f"{d['future_stamp']:>7} {d['refused']:>8} {d['callback_errors']:>9} "
+        lines.append(f"{d['node'][:20]:<20} {d['published']:>9} {d['received']:>9} {d['malformed']:>9} "
+                     f"{d['wrong_type']:>10} {d['future_stamp']:>7} {d['refused']:>8} {d['callback_errors']:>9} "
                      f"{d['tick_overruns']:>8} {d['max_abs_skew_s']:>10.3f}")
     return lines
 

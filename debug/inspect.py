@@ -284,7 +284,8 @@ def format_inspection(ins: Inspection) -> str:
              f"mission    {ins.mission or '?'}" + (f" ({ins.mission_file})" if ins.mission_file else ""),
              f"result     {ins.result}" + (f": {ins.reason}" if ins.reason else "")]
     if ins.malformed:
-        lines.append(f"malformed  {ins.malformed} message{'s' if ins.malformed != 1 else ''} that do not parse, skipped")
+        plural = "s" if ins.malformed != 1 else ""
+        lines.append(f"malformed  {ins.malformed} message{plural} that do not parse, skipped")
     if ins.simulated:
         plural = "s" if ins.contacts > 1 else ""
         lines.append("contact    " + (f"{ins.contacts} onset{plural}, first: {ins.first_contact}" if ins.contacts

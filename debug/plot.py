@@ -16,6 +16,7 @@ import numpy as np
 
 from bus_schemas import sk8o_msgs_pb2 as m
 from common.gridmap import FREE, OCCUPIED, GridGeometry, classify, msg_to_grid
+from common.recording import RecordedMessage
 from debug.scan import ScannedRecording, scan
 
 PLOT_TOPICS = ("map/grid", "plan/path", "slam/pose", "sim/truth", "slam/tracking", "perception/control",
@@ -117,7 +118,7 @@ def _pose_at(times_ns: np.ndarray, xy: np.ndarray, t_ns: int) -> np.ndarray | No
 class _Run:
     """Everything drawn, with log times so a video can show it up to any instant."""
 
-    grids: list[tuple[int, object]]  # (log time, RecordedMessage), decoded when drawn
+    grids: list[tuple[int, RecordedMessage]]  # (log time, message), decoded when drawn
     paths: list[tuple[int, np.ndarray]]
     slam_t: np.ndarray
     slam_xy: np.ndarray
@@ -261,13 +262,13 @@ def render_video(rec: ScannedRecording, out_mp4: str | Path, speed: float = 4.0,
     try:
         for t_ns in range(rec.start_ns, rec.end_ns + step_ns, step_ns):
             grids_seen = sum(1 for t, _ in run.grids if t <= t_ns)
-            if grids_seen != background_grid:
+            if grids_seen != background_grid or background is None:  # None only before the first
                 background, background_grid = _background(run, view, (width, height), t_ns), grids_seen
             img = background.copy()
             n_paths = _overlay(img, run, view, t_ns)
             img = _decorate(img, view.px_per_m, rec, n_paths, f"t = {(t_ns - rec.start_ns) / 1e9:6.1f} s")
             if writer is None:
-                writer = cv2.VideoWriter(str(out_mp4), cv2.VideoWriter_fourcc(*"mp4v"), fps,
+                writer = cv2.VideoWriter(str(out_mp4), cv2.VideoWriter.fourcc(*"mp4v"), fps,
                                          (img.shape[1], img.shape[0]))
                 if not writer.isOpened():
                     raise OSError(f"could not open {out_mp4} for writing (no mp4v encoder?)")

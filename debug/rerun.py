@@ -115,7 +115,7 @@ def decision_changes(recorded: list[tuple[float, str]], rerun: list[tuple[float,
     for tag, i1, i2, j1, j2 in matcher.get_opcodes():
         if tag == "equal":
             out += [(tb, f"~ {tb:8.3f} s  {e}  (recorded at {ta:.3f} s)")
-                    for (ta, e), (tb, _) in zip(recorded[i1:i2], rerun[j1:j2]) if abs(ta - tb) > 1e-6]
+                    for (ta, e), (tb, _) in zip(recorded[i1:i2], rerun[j1:j2], strict=True) if abs(ta - tb) > 1e-6]
             continue
         out += [(t, f"- {t:8.3f} s  {e}  (recorded only)") for t, e in recorded[i1:i2]]
         out += [(t, f"+ {t:8.3f} s  {e}  (rerun only)") for t, e in rerun[j1:j2]]

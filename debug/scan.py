@@ -65,7 +65,8 @@ class ScannedRecording:
 
 
 MAGIC = b"\x89MCAP0\r\n"
-OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK, OP_METADATA, OP_DATA_END = 0x02, 0x03, 0x04, 0x05, 0x06, 0x0C, 0x0F
+OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK, OP_METADATA, OP_DATA_END = (
+    0x02, 0x03, 0x04, 0x05, 0x06, 0x0C, 0x0F)
 _HEAD = struct.Struct("<BQ")
 _MSG = struct.Struct("<HIQQ")  # channel id, sequence, log time, publish time
 _CHUNK = struct.Struct("<QQQI")  # start, end, uncompressed size, uncompressed crc

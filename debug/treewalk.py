@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Callable, Iterable, Iterator, TypeVar
 
+from bus_schemas import sk8o_msgs_pb2 as m
+
 N = TypeVar("N")
 
 
@@ -20,6 +22,6 @@ def walk_tree(nodes: Iterable[N], node_id: Callable[[N], int],
         stack.extend((c, depth + 1) for c in reversed(children.get(node_id(n), [])))
 
 
-def walk_snapshot(snap) -> Iterator[tuple[object, int]]:
+def walk_snapshot(snap: m.TreeSnapshot) -> Iterator[tuple[m.TreeNode, int]]:
     """Pre-order walk of a TreeSnapshot message's nodes."""
     return walk_tree(snap.nodes, lambda n: n.id, lambda n: n.parent_id)

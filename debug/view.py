@@ -424,7 +424,8 @@ class FoxgloveView:
                 capabilities=[Capability.Time, Capability.PlaybackControl],
                 playback_time_range=self.player.time_range)
             self.player.server = self.server
-            self._thread = threading.Thread(target=self.player.run, name="foxglove-playback", daemon=True)
+            self._thread: threading.Thread | None = threading.Thread(
+                target=self.player.run, name="foxglove-playback", daemon=True)
             self._thread.start()
         else:
             self.bridge.advertise(list(TOPICS))

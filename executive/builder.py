@@ -31,7 +31,7 @@ def _build(spec: NodeSpec, ctx: ExecutiveContext) -> py_trees.behaviour.Behaviou
         skill = SKILLS.get(spec.kind)
         if skill is None or skill.behaviour is None:
             raise BuildError(f"{spec.where}: skill '{spec.kind}' has no implementation")
-        b = skill.behaviour(name, ctx, dict(spec.params), spec.where)
+        b: py_trees.behaviour.Behaviour = skill.behaviour(name, ctx, dict(spec.params), spec.where)
     elif spec.category == "subtree":
         b = py_trees.composites.Sequence(name=name, memory=True, children=kids)
     elif spec.kind in KINDS:

@@ -55,6 +55,8 @@ class PerceptionPipeline:
             tracking = slam_tracking_message(out, self.slam.backend)
             T = out.T_map_camera if out.state.has_pose else None
             if T is not None and self.aligned:
+                if self.anchor is None:  # made together with self.slam
+                    raise RuntimeError("a SLAM pose source without its floor anchor")
                 T = self.anchor.correct(frame, T)
             rates = out.rates
         else:
@@ -65,7 +67,7 @@ class PerceptionPipeline:
             rates = self.truth_rates.update(stamp * 1e-9, T)
         state = tracking.state
         usable = T is not None and (self.aligned or self.slam is None)
-        pose = pose_message(T, stamp, rates, self.pose_source, self.map_id) if usable else None
+        pose = pose_message(T, stamp, rates, self.pose_source, self.map_id) if usable and T is not None else None
         self.core.on_frame(frame, T if usable else None, stamp)
         floor = None
         if self.core.floor_changed:

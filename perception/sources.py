@@ -1,8 +1,8 @@
 """Camera sources behind one interface: ``frames()`` yields :class:`common.camera.RgbdFrame`.
 
 The conversion between the in-memory frame and the ``camera/rgbd`` bus message lives in
-``common.camera`` (re-exported here); this module has the recorded-MCAP source. The live bus source (a ``camera/rgbd`` reader of
-one) and the RealSense source come with the perception node and the robot issue.
+``common.camera`` (re-exported here); this module has the recorded-MCAP source. The live bus source (a
+``camera/rgbd`` reader of one) and the RealSense source come with the perception node and the robot issue.
 """
 
 from __future__ import annotations

@@ -133,7 +133,8 @@ def generate_sequence(world: World, profile: str | DriveProfile,
     """
     drive = get_profile(profile)
     if start_pose is not None:
-        world = dataclasses.replace(world, start_pose=tuple(float(v) for v in start_pose))
+        x, y, yaw = start_pose
+        world = dataclasses.replace(world, start_pose=(float(x), float(y), float(yaw)))
     params = params or RobotParams()
     renderer = Renderer(world, intrinsics, seed=seed)
     dynamics = Sk8oDynamics(params, world.start_pose, seed=seed)

@@ -194,7 +194,7 @@ class Renderer:
         a.d = (a^T R) . (xn, yn, 1) a row term plus a column term, so it is computed on the
         face's screen rectangle together with the depth, without per-pixel table lookups.
         """
-        t, ids, ubuf, vbuf = self._t, self._id, self._u, self._v
+        t, ids = self._t, self._id
         t.fill(_FAR_M)  # finite, so texture maths on empty pixels stays finite
         ids.fill(self._sentinel)
         f = self._faces
@@ -546,7 +546,7 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
     add(ceiling, "ceiling", world.seed, 2, True, outward=[0, 0, -1], owner="ceiling")
 
     for wall in world.walls:
-        for k, (a, b) in enumerate(zip(wall.points_xy[:-1], wall.points_xy[1:])):
+        for k, (a, b) in enumerate(zip(wall.points_xy[:-1], wall.points_xy[1:], strict=True)):
             if np.allclose(a, b):
                 continue
             h = wall.height_m

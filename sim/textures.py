@@ -78,7 +78,7 @@ def _draw_material(material: str, rng: np.random.Generator) -> np.ndarray:
         img[::tile, :] = (70, 60, 50)
         img[:, ::tile] = (70, 60, 50)
     elif material in ("paint", "concrete"):
-        _shapes(img, rng, 900, (6, 40), _palette(rng, tuple(int(b) for b in base), 90, 16))
+        _shapes(img, rng, 900, (6, 40), _palette(rng, bases[material], 90, 16))
         _shapes(img, rng, 1500, (2, 6), _palette(rng, (60, 60, 60), 50, 8), "rc")
     elif material == "poster":
         _shapes(img, rng, 2000, (4, 30), _palette(rng, (128, 128, 128), 110, 24, hue=0.8))

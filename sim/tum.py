@@ -25,7 +25,7 @@ def write_tum(path: str | Path, stamps_s: Sequence[float], T_list: Iterable[np.n
     if len(stamps_s) != len(T_list):
         raise ValueError(f"{len(stamps_s)} stamps but {len(T_list)} poses")
     lines = ["# timestamp tx ty tz qx qy qz qw"]
-    for stamp, T in zip(stamps_s, T_list):
+    for stamp, T in zip(stamps_s, T_list, strict=True):
         T = np.asarray(T, dtype=float)
         qx, qy, qz, qw = quaternion_from_rotation(T[:3, :3])
         tx, ty, tz = T[:3, 3]

@@ -177,7 +177,7 @@ class World:
         for wall in self.walls:
             if wall.height_m < z_min_m:
                 continue
-            for a, b in zip(wall.points_xy[:-1], wall.points_xy[1:]):
+            for a, b in zip(wall.points_xy[:-1], wall.points_xy[1:], strict=True):
                 occupied |= _segment_touches_cells(wx, wy, a, b, half)
         for box in self.boxes:
             if box.z_max_m < z_min_m or box.z_min_m > z_max_m:
@@ -222,7 +222,7 @@ def list_worlds() -> list[str]:
 def is_world_name(ref: str | Path) -> bool:
     """A shipped world's name ("lab"), not a path: no path separator and no .yaml/.yml suffix."""
     text = str(ref)
-    separators = {"/", os.sep, os.altsep} - {None}
+    separators = {sep for sep in ("/", os.sep, os.altsep) if sep is not None}
     return not any(sep in text for sep in separators) and Path(text).suffix not in WORLD_SUFFIXES
 
 

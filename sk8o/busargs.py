@@ -82,7 +82,7 @@ def bus_config_data(args: argparse.Namespace) -> tuple[dict[str, Any], Path | No
     if getattr(args, "no_scouting", False):
         data["multicast_scouting"] = False
         data["gossip_scouting"] = False
-    tls_cli = {key: _absolute(getattr(args, opt)) for key, opt in
+    tls_cli: dict[str, str | bool] = {key: _absolute(getattr(args, opt)) for key, opt in
                (("root_ca", "tls_root_ca"), ("certificate", "tls_cert"), ("private_key", "tls_key"))
                if getattr(args, opt, None)}
     if getattr(args, "no_mtls", False):

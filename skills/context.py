@@ -11,7 +11,7 @@ import math
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,6 +19,9 @@ from bus_schemas import sk8o_msgs_pb2 as m
 from skills import keys
 from skills.control.motion import MotionMemory
 from skills.inputs import InputSnapshot
+
+if TYPE_CHECKING:  # skills.base imports this module
+    from skills.base import Skill
 
 
 def _jsonable(value: Any) -> Any:
@@ -150,7 +153,7 @@ class ExecutiveContext:
         self.inputs = InputSnapshot(now_ns=0)
         self.out = TickOutputs()
         self.counters: dict[str, int] = {"replans": 0, "rate_pauses": 0, "tracking_stops": 0}
-        self.current_skill = None  # the skill being ticked (set by skills.base.Skill.tick)
+        self.current_skill: Skill | None = None  # the skill being ticked (set by skills.base.Skill.tick)
         self.motion = MotionMemory()  # trail and dead-reckoned pose, updated before every tick
         self.cache: dict[str, Any] = {}  # per-grid derived data (the costmap) shared by skills
 
@@ -174,7 +177,7 @@ class ExecutiveContext:
         self.out.yaw_rate_rps = float(yaw_rate_rps)
         self.out.command_source = source
 
-    def request_perception(self, action: int, reason: str) -> None:
+    def request_perception(self, action: m.PerceptionControl.Action, reason: str) -> None:
         msg = m.PerceptionControl(action=action, reason=reason, requester="executive")
         msg.timestamp.FromNanoseconds(self.now_ns)
         self.out.perception.append(msg)

@@ -151,7 +151,7 @@ class FollowCarrot(Skill):
         odometry = inputs.odometry()
         fresh_odometry = odometry is not None and 0 <= inputs.now_ns - odometry.stamp_ns <= 0.5e9
         return self.stall.update(self.ctx.now_s, self._commanded_mps,
-                                 odometry.speed_mps if fresh_odometry else None,
+                                 odometry.speed_mps if fresh_odometry and odometry is not None else None,
                                  (pose[0], pose[1]) if inputs.tracked() else None)
 
     def _mark_ahead(self, pose: tuple[float, float, float]) -> None:
@@ -161,7 +161,7 @@ class FollowCarrot(Skill):
         ahead = r + STALL_MARK_DEPTH_M / 2
         lateral = np.linspace(-r, r, 5)
         cx, cy = x + ahead * math.cos(yaw), y + ahead * math.sin(yaw)
-        marks = [(round(cx - l * math.sin(yaw), 3), round(cy + l * math.cos(yaw), 3)) for l in lateral]
+        marks = [(round(cx - off * math.sin(yaw), 3), round(cy + off * math.cos(yaw), 3)) for off in lateral]
         board = self.ctx.blackboard
         board.set(keys.MARKED_OBSTACLES, list(board.get(keys.MARKED_OBSTACLES, [])) + marks)
 
@@ -169,5 +169,6 @@ class FollowCarrot(Skill):
         self._commanded_mps = 0.0
         if hasattr(self, "follower"):
             self.follower.reset()
-        if getattr(self, "stall", None) is not None:
-            self.stall.reset()
+        stall: StallDetector | None = getattr(self, "stall", None)  # terminate may run before initialise
+        if stall is not None:
+            stall.reset()

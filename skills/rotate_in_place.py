@@ -69,6 +69,7 @@ class RotateInPlace(Skill):
             rate = math.radians(self.params["max_yaw_rate_dps"])
             self._budget_s = 2.0 * abs(target) / rate + 2.0
         else:
+            assert self._last_yaw is not None  # set on the tick that set _remaining_rad
             self._remaining_rad -= float(wrap_angle(pose[2] - self._last_yaw))
         self._last_yaw = pose[2]
         tolerance = math.radians(self.params["tolerance_deg"])

@@ -197,7 +197,8 @@ def check_value(param: Param, value: Any) -> str:
             hint = ""
             if isinstance(value, str) and param.unit:
                 hint = f"; write the number alone, the unit ({param.unit}) is in the key name"
-            return f"expected a number{' in ' + param.unit if param.unit else ''}, got {_type_name(value)} {value!r}{hint}"
+            in_unit = f" in {param.unit}" if param.unit else ""
+            return f"expected a number{in_unit}, got {_type_name(value)} {value!r}{hint}"
         if not math.isfinite(value):
             return f"expected a finite number, got {value!r}"
         unit = f" {param.unit}" if param.unit else ""
@@ -244,8 +245,8 @@ class SkillSpec:
     category: str = "action"
     check: CheckFn | None = None
     behaviour: type | None = None
-    reads: tuple[str, ...] | None = None
-    writes: tuple[str, ...] | None = None
+    reads: Sequence[str] | None = None  # any sequence of keys; a tuple once __post_init__ has checked it
+    writes: Sequence[str] | None = None
     _by_name: dict[str, Param] = field(init=False, repr=False, default_factory=dict)
 
     def __post_init__(self) -> None:

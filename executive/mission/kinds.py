@@ -66,7 +66,8 @@ def _check_rate(params: Mapping[str, Any]) -> list[str]:
 
 
 # -- factories: (name, params, children, ctx) -> behaviour ------------------------------------------
-def _composite(cls: type[py_trees.composites.Composite], memory: bool) -> Factory:
+def _composite(cls: type[py_trees.composites.Sequence] | type[py_trees.composites.Selector],
+               memory: bool) -> Factory:
     """A py_trees Sequence or Selector of the children, resuming at the running child (memory) or not."""
     def make(name: str, p: Params, kids: list[Behaviour], ctx: ExecutiveContext) -> Behaviour:
         return cls(name=name, memory=memory, children=kids)

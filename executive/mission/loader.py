@@ -154,8 +154,8 @@ def validate_file(path: str | Path, overrides: Sequence[str] = (), check_world: 
     """
     try:
         outcome = _check(read_mission_file(path), str(path), overrides)
-    except MissionErrors as errors:
-        return errors.errors
+    except MissionErrors as exc:
+        return exc.errors
     errors = list(outcome.errors)
     if check_world and outcome.world is not None and len(errors) <= MAX_ERRORS:
         from executive.mission.worlds import world_errors

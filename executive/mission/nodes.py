@@ -173,7 +173,8 @@ class NodeChecker:
             declared, wanted = value.param.type, param.type
             if declared == wanted or (declared == "int" and wanted == "float"):
                 return True
-            self.report.error(item.pos, f"{owner} parameter '{param.name}': {item.value} is a {declared}, "
+            ref = item.value if isinstance(item, YScalar) else show(value)  # always a `$name` scalar
+            self.report.error(item.pos, f"{owner} parameter '{param.name}': {ref} is a {declared}, "
                               f"expected {wanted}", key=param.name, expected=param.describe())
             return False
         if contains_unbound(value):
@@ -244,7 +245,8 @@ class NodeChecker:
         children = [self.node(item, scope, stack) for item in children_value.items]
         if values is None or any(child is None for child in children):
             return None
-        return NodeSpec(owner, "composite", name, values, tuple(children), pos.file, pos.line, pos.column)
+        return NodeSpec(owner, "composite", name, values, tuple(c for c in children if c is not None),
+                        pos.file, pos.line, pos.column)
 
     def decorator(self, kind: KindSpec, body: YValue | None, pos: Pos, scope: Scope,
                   stack: tuple[str, ...]) -> NodeSpec | None:

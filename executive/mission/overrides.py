@@ -56,13 +56,13 @@ def apply_override(override: Override, parameters: MutableMapping[str, Binding],
         report.error(pos, override.problem, expected="--set name=value or --set name.field=value")
         return
     binding = parameters.get(override.path[0])
-    if binding is not None and binding.param is None:
-        return  # its declaration error is already reported
     if binding is None:
         report.error(pos, f"--set {override.text}: the mission has no parameter '{override.path[0]}'",
                      key=override.path[0], expected=listing(parameters) or "no parameters",
                      suggestion=nearest(override.path[0], parameters))
         return
+    if binding.param is None:
+        return  # its declaration error is already reported
     value = copy.deepcopy(binding.value)
     if len(override.path) == 1:
         value = override.value

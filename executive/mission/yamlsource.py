@@ -283,7 +283,9 @@ def oversized(text: str) -> int:
     return size if size > MAX_FILE_BYTES else 0
 
 
-def _short_tag(tag: str) -> str:
+def _short_tag(tag: str | None) -> str:
+    if tag is None:  # ruamel's Node.tag is Optional; the composer always resolves one
+        return "(no tag)"
     return "!!" + tag[len(_CORE):] if tag.startswith(_CORE) else tag
 
 

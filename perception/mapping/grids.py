@@ -38,7 +38,7 @@ class GrowingGrid:
         self.geometry = geometry
         self.grow_step_m = grow_step_m
         self.max_size_m = max_size_m
-        self._layers: dict[str, tuple[np.ndarray, object]] = {}
+        self._layers: dict[str, tuple[np.ndarray, float]] = {}  # array, its unseen (fill) value
 
     def _add_layer(self, name: str, dtype, fill) -> np.ndarray:
         array = np.full(self.geometry.shape, fill, dtype=dtype)
@@ -92,6 +92,9 @@ class GrowingGrid:
     def window_slice(self, bins: FrameBins) -> tuple[slice, slice]:
         h, w = bins.band_points.shape
         return slice(bins.row0, bins.row0 + h), slice(bins.col0, bins.col0 + w)
+
+    def integrate(self, bins: FrameBins) -> dict[str, float]:  # pragma: no cover - interface
+        raise NotImplementedError
 
     def log_odds(self) -> np.ndarray:  # pragma: no cover - interface
         raise NotImplementedError

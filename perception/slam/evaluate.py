@@ -76,7 +76,7 @@ def rpe(estimate: np.ndarray, truth: np.ndarray, delta: int = 1) -> tuple[float,
 def write_tum(path: str | Path, stamps_s: Iterable[float], poses: Iterable[np.ndarray]) -> None:
     """TUM trajectory: ``timestamp tx ty tz qx qy qz qw`` per line."""
     lines = []
-    for stamp, T in zip(stamps_s, poses):
+    for stamp, T in zip(stamps_s, poses, strict=True):
         qx, qy, qz, qw = quaternion_from_rotation(T[:3, :3])
         x, y, z = T[:3, 3]
         lines.append(f"{stamp:.6f} {x:.6f} {y:.6f} {z:.6f} {qx:.6f} {qy:.6f} {qz:.6f} {qw:.6f}")

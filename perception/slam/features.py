@@ -61,7 +61,7 @@ class OrbExtractor:
     def __init__(self, intrinsics: Intrinsics, params: OrbParams = OrbParams()) -> None:
         self.intrinsics = intrinsics
         self.params = params
-        self._orb = cv2.ORB_create(nfeatures=params.n_features, scaleFactor=params.scale_factor,
+        self._orb = cv2.ORB.create(nfeatures=params.n_features, scaleFactor=params.scale_factor,
                                    nlevels=params.n_levels, fastThreshold=params.fast_threshold)
         self._K = intrinsics.K
         self._dist = np.asarray(intrinsics.distortion, dtype=np.float64)

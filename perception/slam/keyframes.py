@@ -65,7 +65,7 @@ class KeyframeDatabase:
         """Per keyframe, how many of the query descriptors find a close twin among its sample."""
         if not self.keyframes or descriptors.shape[0] == 0:
             return np.zeros(len(self.keyframes), dtype=np.int64)
-        if self._stack is None:
+        if self._stack is None or self._owner is None:  # the two are made together
             self._stack = np.vstack(self._sample_desc)
             self._owner = np.concatenate([np.full(d.shape[0], k) for k, d in enumerate(self._sample_desc)])
         matcher = cv2.BFMatcher(cv2.NORM_HAMMING, crossCheck=False)

@@ -37,7 +37,8 @@ def pose_message(T_map_camera: np.ndarray, stamp_ns: int, rates: AngularRates, s
     msg.robot.x_m, msg.robot.y_m, msg.robot.yaw_rad = x, y, yaw
     _, pitch, roll = ypr_from_rotation(T_map_camera[:3, :3] @ R_BODY_OPTICAL.T)
     msg.yaw_rad, msg.pitch_rad, msg.roll_rad = yaw, pitch, roll
-    msg.yaw_rate_rps, msg.pitch_rate_rps, msg.roll_rate_rps = rates.yaw_rate_rps, rates.pitch_rate_rps, rates.roll_rate_rps
+    msg.yaw_rate_rps, msg.pitch_rate_rps, msg.roll_rate_rps = (
+        rates.yaw_rate_rps, rates.pitch_rate_rps, rates.roll_rate_rps)
     return msg
 
 
@@ -48,7 +49,7 @@ def new_map_id() -> str:
     return uuid.uuid4().hex[:12]
 
 
-def tracking_message(state: int, stamp_ns: int, backend: str, inliers: int = 0, matches: int = 0,
+def tracking_message(state: m.TrackingStatus.State, stamp_ns: int, backend: str, inliers: int = 0, matches: int = 0,
                      reason: str = "") -> m.TrackingStatus:
     """``slam/tracking`` with a wire state (``m.TrackingStatus.OK``, ...)."""
     msg = m.TrackingStatus(state=state, inliers=int(inliers), matches=int(matches), reason=reason, backend=backend)

@@ -24,6 +24,8 @@ from perception.slam.pnp import PnpResult, solve_pnp
 from perception.slam.posegraph import Edge, optimise_pose_graph
 from perception.slam.types import SlamInputError, TrackingState, TrackQuality, TrackResult, validate_frame
 
+_NO_QUALITY = TrackQuality()  # frozen, so one shared instance is safe as a default
+
 
 @dataclass(frozen=True)
 class OrbTrackerConfig:
@@ -136,7 +138,7 @@ class OrbTracker:
 
     # ---------------------------------------------------------------- states
 
-    def _fail(self, stamp_s: float, reason: str, quality: TrackQuality = TrackQuality()) -> TrackResult:
+    def _fail(self, stamp_s: float, reason: str, quality: TrackQuality = _NO_QUALITY) -> TrackResult:
         if not self.has_map:
             return TrackResult(TrackingState.INITIALISING, self._T_last.copy(), quality, reason, stamp_s)
         self._lost = True
@@ -228,9 +230,9 @@ class OrbTracker:
 
     def _needs_keyframe(self, T_map_camera: np.ndarray, quality: TrackQuality) -> bool:
         T_ref_cam = invert_transform(self.db.keyframes[self._ref].T_map_kf) @ T_map_camera
-        return (np.linalg.norm(T_ref_cam[:3, 3]) > self.config.keyframe_translation_m
-                or _rotation_angle_deg(T_ref_cam[:3, :3]) > self.config.keyframe_rotation_deg
-                or quality.inliers < self.config.keyframe_min_inliers)
+        return bool(np.linalg.norm(T_ref_cam[:3, 3]) > self.config.keyframe_translation_m
+                    or _rotation_angle_deg(T_ref_cam[:3, :3]) > self.config.keyframe_rotation_deg
+                    or quality.inliers < self.config.keyframe_min_inliers)
 
     def _add_keyframe(self, features: FrameFeatures, T_map_kf: np.ndarray, stamp_s: float) -> int:
         index = len(self.db)
@@ -276,7 +278,7 @@ class OrbTracker:
     def _apply_pose_graph(self) -> None:
         before = self.db.keyframes[self._ref].T_map_kf.copy()
         corrected = optimise_pose_graph([kf.T_map_kf for kf in self.db.keyframes], self.edges)
-        for kf, T in zip(self.db.keyframes, corrected):
+        for kf, T in zip(self.db.keyframes, corrected, strict=True):
             kf.T_map_kf = T
         # Carry the current camera with its reference keyframe.
         self._T_last = self.db.keyframes[self._ref].T_map_kf @ invert_transform(before) @ self._T_last

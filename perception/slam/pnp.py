@@ -54,7 +54,7 @@ def solve_pnp(points_map: np.ndarray, uv_px: np.ndarray, K: np.ndarray, dist: np
         return None
     obj = np.ascontiguousarray(points_map, dtype=np.float64)
     img = np.ascontiguousarray(uv_px, dtype=np.float64)
-    inliers = None
+    inliers: np.ndarray | None = None
     if guess_T_map_camera is not None:
         err = reprojection_errors_px(obj, img, guess_T_map_camera, K, dist)
         close = np.flatnonzero(err < reprojection_px)

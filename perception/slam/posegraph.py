@@ -65,7 +65,7 @@ def optimise_pose_graph(poses: list[np.ndarray], edges: list[Edge],
         return np.hstack((r_rot * rotation_weight * w, r_trans * w)).ravel()
 
     sparsity = lil_matrix((6 * len(edges), 6 * (n - 1)), dtype=np.int8)
-    for k, (i, j) in enumerate(zip(ii, jj)):
+    for k, (i, j) in enumerate(zip(ii, jj, strict=True)):
         for node in (i, j):
             if node > 0:
                 sparsity[6 * k:6 * k + 6, 6 * (node - 1):6 * node] = 1

@@ -49,5 +49,5 @@ class RateEstimator:
         dt = stamp_s - last[0]
         if dt < self.min_dt_s:
             return ZERO_RATES
-        d = [float(wrap_angle(a - b)) / dt for a, b in zip(ypr, last[1])]
+        d = [float(wrap_angle(a - b)) / dt for a, b in zip(ypr, last[1], strict=True)]
         return AngularRates(d[0], d[1], d[2])

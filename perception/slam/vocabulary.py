@@ -45,7 +45,7 @@ class Vocabulary:
 def collect_descriptors(colour_frames: Iterable[np.ndarray], n_features: int = 2000,
                         scale_factor: float = 1.2, n_levels: int = 8) -> tuple[np.ndarray, np.ndarray]:
     """ORB descriptors of RGB frames with the index of the frame each came from."""
-    orb = cv2.ORB_create(nfeatures=n_features, scaleFactor=scale_factor, nlevels=n_levels)
+    orb = cv2.ORB.create(nfeatures=n_features, scaleFactor=scale_factor, nlevels=n_levels)
     descriptors = []
     owners = []
     for index, colour in enumerate(colour_frames):
@@ -135,7 +135,7 @@ def write_dbow2_text(vocabulary: Vocabulary, path: str | Path) -> Path:
     """Write the vocabulary as ORB-SLAM's ``ORBvoc.txt`` text format (no trailing newline)."""
     lines = [f"{vocabulary.k} {vocabulary.levels} {SCORING_L1} {WEIGHTING_TF_IDF}"]
     for p, leaf, d, w in zip(vocabulary.parent, vocabulary.is_leaf, vocabulary.descriptors,
-                             vocabulary.weights):
+                             vocabulary.weights, strict=True):
         lines.append(f"{int(p)} {int(leaf)} " + " ".join(str(int(b)) for b in d) + f" {w:.6f}")
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)

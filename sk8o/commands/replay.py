@@ -79,7 +79,12 @@ def run(args: argparse.Namespace) -> int:
     try:
         replayer = Replayer(node, args.file, options)
         install_signal_handlers(node.stop_event)
-        threading.Thread(target=lambda: (node.stop_event.wait(), replayer.stop()), daemon=True).start()
+
+        def stop_on_signal() -> None:
+            node.stop_event.wait()
+            replayer.stop()
+
+        threading.Thread(target=stop_on_signal, daemon=True).start()
         if sys.stdin.isatty():
             print(KEYS_HELP, file=sys.stderr)
             keys = threading.Thread(target=_keyboard, args=(replayer, done), daemon=True)

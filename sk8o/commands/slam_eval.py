@@ -213,7 +213,7 @@ def run_vocab(args: argparse.Namespace) -> int:
     from perception.slam.vocabulary import VocabularyError, build_vocabulary, collect_descriptors, write_dbow2_text
 
     try:
-        colours = []
+        colours: list[np.ndarray] = []
         for text in args.sequences:
             frames, _, _ = load_sequence(text)
             colours.extend(f[0] for f in frames[:: max(1, args.every)])

@@ -61,7 +61,8 @@ def _footprint_ok(costmap: "Costmap", pts: np.ndarray, robot_xy: tuple[float, fl
     in_grid = (fr >= 0) & (fr < g.height) & (fc >= 0) & (fc < g.width)
     seen_free = np.zeros(fr.shape, dtype=bool)
     seen_free[in_grid] = costmap.classes[fr[in_grid], fc[in_grid]] == FREE
-    unseen_ok = seen_free.all(axis=1)
+    # numpy's stubs type all(axis=...) as bool-or-array; over axis 1 of a 2-D array it is an array.
+    unseen_ok: np.ndarray = seen_free.all(axis=1)  # type: ignore[assignment]
     standing = cfg.robot_radius_m + cfg.clearance_m
     near_robot = np.flatnonzero(~unseen_ok & (np.hypot(pts[:, 0] - robot_xy[0], pts[:, 1] - robot_xy[1])
                                               <= standing + cfg.robot_radius_m + cell))
@@ -139,7 +140,7 @@ class FootprintCheck:
 
     def __init__(self, costmap: "Costmap", pose_xy_yaw: tuple[float, float, float]) -> None:
         self.costmap = costmap
-        self.pose = tuple(float(v) for v in pose_xy_yaw)
+        self.pose = (float(pose_xy_yaw[0]), float(pose_xy_yaw[1]), float(pose_xy_yaw[2]))
 
     def along_path(self, path: Polyline, s_from_m: float) -> FreeAhead:
         return free_ahead(self.costmap, path, s_from_m, self.pose[:2])
@@ -147,7 +148,7 @@ class FootprintCheck:
     def along_motion(self, speed_mps: float, yaw_rate_rps: float) -> FreeAhead:
         return free_along_motion(self.costmap, self.pose, speed_mps, yaw_rate_rps)
 
-    def to_point(self, xy) -> FreeAhead:
+    def to_point(self, xy: np.ndarray) -> FreeAhead:
         return free_along_segment(self.costmap, self.pose[:2], (float(xy[0]), float(xy[1])))
 
 

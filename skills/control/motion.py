@@ -48,7 +48,7 @@ class MotionMemory:
         dt_s = 0.0 if self._last_ns is None else (now_ns - self._last_ns) / 1e9
         self._last_ns = now_ns
         if tracked and slam_pose is not None:
-            self.pose = tuple(float(v) for v in slam_pose)  # type: ignore[assignment]
+            self.pose = (float(slam_pose[0]), float(slam_pose[1]), float(slam_pose[2]))
             self.source = "slam"
             self.odometry_distance_m = 0.0
             self._add(self.pose[0], self.pose[1])

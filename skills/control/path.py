@@ -47,15 +47,18 @@ class Polyline:
 
     @property
     def end(self) -> np.ndarray:
-        return self.points[-1]
+        end: np.ndarray = self.points[-1]
+        return end
 
     def point_at(self, s_m: float) -> np.ndarray:
         """Point at arc length ``s_m`` (clamped to the path)."""
         s = min(max(s_m, 0.0), self.length_m)
         k = int(np.clip(np.searchsorted(self.s_start, s, side="right") - 1, 0, len(self.seg_len) - 1))
         if self.seg_len[k] == 0.0:
-            return self.starts[k].copy()
-        return self.starts[k] + self.deltas[k] * ((s - self.s_start[k]) / self.seg_len[k])
+            start: np.ndarray = self.starts[k].copy()
+            return start
+        point: np.ndarray = self.starts[k] + self.deltas[k] * ((s - self.s_start[k]) / self.seg_len[k])
+        return point
 
     def points_at(self, s_m: np.ndarray) -> np.ndarray:
         """Points at many arc lengths at once (clamped to the path), (N, 2)."""

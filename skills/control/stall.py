@@ -53,7 +53,7 @@ class StallDetector:
             return None
         commanded = sum(s.commanded_mps for s in window) / len(window)
         if all(s.measured_mps is not None for s in window):
-            measured = sum(abs(s.measured_mps) for s in window) / len(window)  # type: ignore[arg-type]
+            measured = sum(abs(s.measured_mps) for s in window if s.measured_mps is not None) / len(window)
             if measured < p.motion_fraction * commanded:
                 return (f"stalled: commanded {commanded:.2f} m/s for {p.window_s:.1f} s, wheels measured "
                         f"{measured:.2f} m/s")

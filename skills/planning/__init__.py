@@ -9,6 +9,7 @@ from skills.planning.smoothing import prune_path, segments_clear
 
 __all__ = [
     "PASS_KNOWN_FREE", "PASS_NOT_OBSTACLE", "PLANNERS", "PlanResult", "PlanningError",
-    "clearance_cost", "inflate", "msg_to_path", "plan_to_msg", "octile_cells", "path_length_cells", "plan_astar", "plan_bfs",
+    "clearance_cost", "inflate", "msg_to_path", "plan_to_msg", "octile_cells", "path_length_cells", "plan_astar",
+    "plan_bfs",
     "plan_path", "prune_path", "segments_clear", "snap_to_free",
 ]

@@ -25,6 +25,7 @@ follower's free-distance limit, so all three agree on the same rules (docs/navig
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import cv2
 import numpy as np
@@ -87,9 +88,10 @@ class Costmap:
     @property
     def outside_outline(self) -> np.ndarray:
         """Unknown cells beyond the seen outline: closed to routes towards a goal inside it."""
-        return ~self.inside_outline & (self.classes == UNKNOWN)
+        outside: np.ndarray = ~self.inside_outline & (self.classes == UNKNOWN)
+        return outside
 
-    def goal_inside_outline(self, row: int, col: int) -> bool:
+    def goal_inside_outline(self, row: int | np.integer[Any], col: int | np.integer[Any]) -> bool:
         return bool(self.geometry.contains(row, col) and self.inside_outline[row, col])
 
 
@@ -130,11 +132,12 @@ def infer_walls(classes: np.ndarray, gap_cells: float) -> np.ndarray:
         return np.zeros(classes.shape, dtype=bool)
     pad = length
     padded = np.pad(occupied.astype(np.uint8), pad)  # nothing beyond the grid is taken for wall
-    closed = np.zeros(padded.shape, dtype=np.uint8)
+    closed: np.ndarray = np.zeros(padded.shape, dtype=np.uint8)
     for k in range(INFER_DIRECTIONS):
         element = line_element(length, k * np.pi / INFER_DIRECTIONS).astype(np.uint8)
         closed |= cv2.morphologyEx(padded, cv2.MORPH_CLOSE, element)  # OpenCV: ~30x scipy's closing
-    return closed[pad:-pad, pad:-pad].astype(bool) & (classes == UNKNOWN)
+    inferred: np.ndarray = closed[pad:-pad, pad:-pad].astype(bool) & (classes == UNKNOWN)
+    return inferred
 
 
 def build_costmap(log_odds: np.ndarray, geometry: GridGeometry, config: CostmapConfig | None = None,

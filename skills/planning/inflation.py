@@ -52,7 +52,7 @@ def clearance_cost(blocked: np.ndarray, cell_size_m: float, *, reach_m: float = 
     blocked = np.asarray(blocked, dtype=bool)
     if not blocked.any():
         return np.zeros(blocked.shape)
-    distance_m = (ndimage.distance_transform_edt(~blocked) - 1.0).clip(min=0.0) * cell_size_m
+    distance_m: np.ndarray = (ndimage.distance_transform_edt(~blocked) - 1.0).clip(min=0.0) * cell_size_m
     cost = weight * np.exp(-decay_per_m * distance_m)
     cost[distance_m >= reach_m] = 0.0
     cost[blocked] = 0.0

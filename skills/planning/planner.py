@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import replace
 
 import numpy as np
@@ -44,7 +45,7 @@ def snap_to_free(blocked: np.ndarray, rc: tuple[int, int], tolerance_cells: floa
     return (int(near_r[lr, lc]) + r0, int(near_c[lr, lc]) + c0)
 
 
-def _cells_in_metres(text: str, geometry: GridGeometry, cells) -> str:
+def _cells_in_metres(text: str, geometry: GridGeometry, cells: Iterable[tuple[int, int] | None]) -> str:
     """The planner's cell indices, as a person reads them: map coordinates of the cell centres."""
     for rc in cells:
         if rc is None:
@@ -113,14 +114,15 @@ def plan_path(grid_log_odds: np.ndarray, geometry: GridGeometry,
     known_free = (classes == FREE) if use_known_free or not allow_unknown else None
 
     tolerance_cells = snap_tolerance_m / geometry.cell_size_m
-    snapped = {}
+    snapped: dict[str, tuple[int, int]] = {}
     for name, rc in (("start", start_rc), ("goal", goal_rc)):
-        snapped[name] = snap_to_free(blocked, rc, tolerance_cells)
-        if snapped[name] is None:
+        free_rc = snap_to_free(blocked, rc, tolerance_cells)
+        if free_rc is None:
             return PlanResult(False, planner, start_rc=start_rc, goal_rc=goal_rc,
                               reason=_cells_in_metres(f"{name} {tuple(rc)} is inside an inflated obstacle "
                                                       f"with no free cell within {snap_tolerance_m:.2f} m",
                                                       geometry, [rc]))
+        snapped[name] = free_rc
 
     if planner == "bfs":
         result = plan_bfs(blocked, known_free, snapped["start"], snapped["goal"],

@@ -8,6 +8,7 @@ that is not blocked, and say which pass found the route.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import numpy as np
 from scipy.sparse import csr_array
@@ -48,7 +49,7 @@ def path_length_cells(cells: np.ndarray) -> float:
 
 def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
             start_rc: tuple[int, int], goal_rc: tuple[int, int], allow_unknown: bool = True,
-            avoid: np.ndarray | None = None, relaxed: np.ndarray | None = None):
+            avoid: np.ndarray | None = None, relaxed: np.ndarray | None = None) -> Iterator[tuple[str, np.ndarray]]:
     """(name, passable mask) for each pass, in order. Start and goal count as known free.
 
     ``avoid`` (the unseen shadows of obstacles) adds a pass between the known-free and the
@@ -79,7 +80,8 @@ def _passes(blocked: np.ndarray, known_free: np.ndarray | None,
             yield PASS_THROUGH_INFERRED, opened
 
 
-def _blocked_endpoint(blocked: np.ndarray, start_rc, goal_rc, planner: str) -> PlanResult | None:
+def _blocked_endpoint(blocked: np.ndarray, start_rc: tuple[int, int], goal_rc: tuple[int, int],
+                      planner: str) -> PlanResult | None:
     for name, rc in (("start", start_rc), ("goal", goal_rc)):
         if blocked[rc]:
             return PlanResult(False, planner, reason=f"{name} cell {tuple(rc)} is inside an obstacle",
@@ -88,13 +90,13 @@ def _blocked_endpoint(blocked: np.ndarray, start_rc, goal_rc, planner: str) -> P
 
 
 def _found(planner: str, pass_name: str, graph: GridGraph, nodes: np.ndarray,
-           start_rc, goal_rc) -> PlanResult:
+           start_rc: tuple[int, int], goal_rc: tuple[int, int]) -> PlanResult:
     cells = graph.cells_of(nodes)
     return PlanResult(True, planner, pass_used=pass_name, cells=cells,
                       length_cells=path_length_cells(cells), start_rc=start_rc, goal_rc=goal_rc)
 
 
-def _unreachable(planner: str, known_free: np.ndarray | None, start_rc, goal_rc,
+def _unreachable(planner: str, known_free: np.ndarray | None, start_rc: tuple[int, int], goal_rc: tuple[int, int],
                  allow_unknown: bool = True) -> PlanResult:
     if known_free is None:
         searched = ""
@@ -167,6 +169,7 @@ def _bounded_dijkstra(weighted: csr_array, start_node: int, goal_node: int,
     near-zero ties): benchmarks/planning.py keeps the honest figure.
     """
     limit = 1.5 * lower_bound + 2.0
+    predecessors: np.ndarray  # scipy's dijkstra is untyped
     while True:
         _, predecessors = dijkstra(weighted, directed=True, indices=start_node,
                                    return_predecessors=True, limit=limit)

@@ -57,7 +57,7 @@ def test_record_1000_messages_on_3_topics_decodes_back_equal_with_schemas(bus, t
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         summary = reader.get_summary()
         schema_names = {s.name for s in summary.schemas.values()}
-        for schema, channel, message, proto in reader.iter_decoded_messages():
+        for schema, channel, _message, proto in reader.iter_decoded_messages():
             assert schema.encoding == "protobuf"
             decoded[channel.topic].append(proto)
     assert schema_names == {"sk8o.VelocityCommand", "sk8o.TreeSnapshot", "sk8o.OperatorCommand"}

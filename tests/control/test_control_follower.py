@@ -55,7 +55,7 @@ def test_speed_falls_as_heading_error_grows_below_the_turn_in_place_angle():
     speeds = [CarrotFollower(params).update((1.0, 0.0, math.radians(a)), STRAIGHT, DT_S).speed_mps
               for a in (0.0, 15.0, 25.0, 38.0)]
     assert speeds[0] == pytest.approx(params.max_speed_mps)
-    assert all(a > b > 0.0 for a, b in zip(speeds, speeds[1:]))
+    assert all(a > b > 0.0 for a, b in zip(speeds, speeds[1:], strict=False))  # consecutive pairs
 
 
 def test_references_rise_with_a_one_third_second_first_order_lag():

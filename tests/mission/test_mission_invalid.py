@@ -46,7 +46,7 @@ def test_invalid_mission_gives_its_expected_errors(path: Path) -> None:
     errors = validate_file(path, sets)
     got = [f"{e.file}:{e.line}:{e.column}: {e.message}" for e in errors]
     assert len(errors) == len(expects), "\n".join(got)
-    for error, (file, line, column, message) in zip(errors, expects):
+    for error, (file, line, column, message) in zip(errors, expects, strict=True):
         assert error.file == (file or str(path))
         assert (error.line, error.column) == (line, column), got
         assert error.message.startswith(message), got

@@ -27,10 +27,10 @@ def bins_with(points_at: dict[tuple[int, int], float], seen: list[tuple[int, int
 def test_hit_grows_with_point_count_up_to_the_cap() -> None:
     grid = LogOddsGrid(GEOMETRY)
     grid.integrate(bins_with({(5, 10): 10.0, (5, 12): 1000.0, (2, 10): 2.0}))
-    l = grid.log_odds()
-    assert l[5, 10] == pytest.approx(0.85 * 10 / 20)
-    assert l[5, 12] == pytest.approx(1.7)
-    assert l[2, 10] < 0  # below min_points: not a hit, the ray through it clears it
+    log_odds = grid.log_odds()
+    assert log_odds[5, 10] == pytest.approx(0.85 * 10 / 20)
+    assert log_odds[5, 12] == pytest.approx(1.7)
+    assert log_odds[2, 10] < 0  # below min_points: not a hit, the ray through it clears it
 
 
 def test_ray_cells_get_one_miss_per_frame_and_clamp_at_the_minimum() -> None:
@@ -53,9 +53,9 @@ def test_repeated_hits_clamp_at_the_maximum() -> None:
 def test_cells_behind_this_frames_hit_are_not_cleared() -> None:
     grid = LogOddsGrid(GEOMETRY)
     grid.integrate(bins_with({(5, 10): 500.0}, seen=[(5, 15)]))
-    l = grid.log_odds()
-    assert (l[5, 1:10] < 0).all()
-    assert (l[5, 11:] == 0).all()
+    log_odds = grid.log_odds()
+    assert (log_odds[5, 1:10] < 0).all()
+    assert (log_odds[5, 11:] == 0).all()
 
 
 def test_count_grid_needs_the_noise_threshold_and_keeps_free_space() -> None:
@@ -64,8 +64,8 @@ def test_count_grid_needs_the_noise_threshold_and_keeps_free_space() -> None:
     assert not grid.occupied[5, 10] and grid.known_free[5, 10]
     grid.integrate(bins_with({(5, 10): 30.0}))
     assert grid.occupied[5, 10] and not grid.known_free[5, 10]
-    l = grid.log_odds()
-    assert l[5, 10] == LOGODDS_MAX and l[5, 5] == LOGODDS_MIN and l[0, 19] == 0.0
+    log_odds = grid.log_odds()
+    assert log_odds[5, 10] == LOGODDS_MAX and log_odds[5, 5] == LOGODDS_MIN and log_odds[0, 19] == 0.0
 
 
 def test_growing_keeps_every_cell_at_its_map_position() -> None:

@@ -28,7 +28,7 @@ LAB_LOOP = [(1.0, 3.0), (2.5, 2.0), (6.0, 1.5), (6.8, 3.0), (6.0, 4.5), (2.5, 4.
 
 def poses_along(waypoints: list[tuple[float, float]], step_m: float = 0.25) -> list[tuple[float, float, float]]:
     poses = []
-    for (x0, y0), (x1, y1) in zip(waypoints[:-1], waypoints[1:]):
+    for (x0, y0), (x1, y1) in zip(waypoints[:-1], waypoints[1:], strict=True):
         yaw = math.atan2(y1 - y0, x1 - x0)
         n = max(2, int(math.hypot(x1 - x0, y1 - y0) / step_m))
         poses += [(x0 + (x1 - x0) * k / n, y0 + (y1 - y0) * k / n, yaw) for k in range(n)]
@@ -63,7 +63,7 @@ def test_single_lab_frame_shows_the_desk_island_at_its_cells() -> None:
     assert (occupied & ~near_truth).sum() == 0, "every marked cell is within one cell of an obstacle"
     # The island's front face, 1.7 m ahead of the start, spans map y -0.45 .. 0.45 at x 2.7.
     rows, cols = mapper.geometry.cell_of(np.full(7, 2.7), np.linspace(-0.3, 0.3, 7))
-    hit_columns = [occupied[r - 1:r + 2, c - 1:c + 2].any() for r, c in zip(rows, cols)]
+    hit_columns = [occupied[r - 1:r + 2, c - 1:c + 2].any() for r, c in zip(rows, cols, strict=True)]
     assert all(hit_columns)
 
 

@@ -62,7 +62,7 @@ def test_slam_node_publishes_tracking_and_floor_aligned_poses(bus_pair):
         if i == 0:
             floor_pub.publish(msg, stamp)
         with got:  # one frame at a time: the node tracks only the newest frame
-            assert got.wait_for(lambda: len(poses) + len(states) > 0 and (
+            assert got.wait_for(lambda stamp=stamp, i=i: len(poses) + len(states) > 0 and (
                 (poses and poses[-1].timestamp.ToNanoseconds() == stamp) or
                 (i == 0 and states)), 20)
         dyn.step(0.2, 0.0, 1 / 15)

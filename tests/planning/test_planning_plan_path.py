@@ -30,7 +30,7 @@ def test_path_goes_around_a_wall_and_keeps_inflation_clearance(planner):
     # Every pruned leg stays clear of the inflated wall.
     rows, cols = GEOMETRY.cell_of(result.path_xy[:, 0], result.path_xy[:, 1])
     waypoints = np.stack([rows, cols], axis=1)
-    for a, b in zip(waypoints[:-1], waypoints[1:]):
+    for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
         assert segments_clear(blocked, a, b[None, :])[0]
     assert result.path_xy[:, 1].max() > 1.5  # it went round the top end of the wall
     assert result.length_m > 2.0 * np.hypot(1.0, 1.7)

@@ -59,14 +59,14 @@ def test_pruned_legs_never_cross_a_blocked_cell(case):
     assert tuple(waypoints[0]) == start and tuple(waypoints[-1]) == goal
     dense = densify_cells(waypoints)
     assert not blocked[dense[:, 0], dense[:, 1]].any()
-    for a, b in zip(waypoints[:-1], waypoints[1:]):
+    for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
         assert segments_clear(blocked, a, b[None, :])[0]
 
 
 def densify_cells(waypoints: np.ndarray) -> np.ndarray:
     """Cells under finely sampled points of every leg, including both sides of exact corners."""
     out = [waypoints]
-    for a, b in zip(waypoints[:-1], waypoints[1:]):
+    for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
         t = np.linspace(0.0, 1.0, 400)[:, None]
         p = a + t * (b - a)
         for off in ((1e-4, 1e-4), (-1e-4, 1e-4), (1e-4, -1e-4), (-1e-4, -1e-4)):

@@ -16,7 +16,8 @@ SUBPROTOCOLS = ["foxglove.websocket.v1", "foxglove.sdk.v1"]
 MESSAGE_DATA = 0x01
 
 
-async def _collect(url: str, topics: list[str], timeout_s: float, enough=None) -> tuple[dict[str, dict], dict[str, list[bytes]]]:
+async def _collect(url: str, topics: list[str], timeout_s: float,
+                   enough=None) -> tuple[dict[str, dict], dict[str, list[bytes]]]:
     """Channels advertised by topic, and payloads received per subscribed topic: one message each at
     least, or until ``enough(received)`` says so."""
     channels: dict[str, dict] = {}
@@ -33,7 +34,7 @@ async def _collect(url: str, topics: list[str], timeout_s: float, enough=None) -
                             channels[ch["topic"]] = ch
                     if not subscribed and all(t in channels for t in topics):
                         subs = [{"id": i + 1, "channelId": channels[t]["id"]} for i, t in enumerate(topics)]
-                        by_sub.update({s["id"]: t for s, t in zip(subs, topics)})
+                        by_sub.update({s["id"]: t for s, t in zip(subs, topics, strict=True)})
                         await ws.send(json.dumps({"op": "subscribe", "subscriptions": subs}))
                         subscribed = True
                 elif frame[0] == MESSAGE_DATA:

@@ -30,7 +30,8 @@ def test_timeline_has_tracking_loss_rate_pause_replan_and_watchdog_in_time_order
     assert [e.t_s for e in events] == sorted(e.t_s for e in events)
     lost = next(e for e in events if e.kind == "tracking" and "lost" in e.text)
     assert "camera covered" in lost.text and 11.9 <= lost.t_s <= 12.1
-    stop = next(e for e in events if e.kind == "node" and e.text.startswith("stop_on_tracking_loss: SUCCESS -> RUNNING"))
+    stop = next(e for e in events
+                if e.kind == "node" and e.text.startswith("stop_on_tracking_loss: SUCCESS -> RUNNING"))
     assert lost.t_s <= stop.t_s < lost.t_s + 0.1
     assert any(k == "mapping" and t.startswith("mapping paused: rates") for k, t in texts)
     assert any(k == "replan" and "[initial]" in t for k, t in texts)

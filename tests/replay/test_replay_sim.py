@@ -52,7 +52,7 @@ def test_simulated_motor_board_reports_wheel_odometry_every_step_and_the_executi
     states = [r.decode() for r in read_messages(sim_truth_recording, ["robot/state"])]
     assert [s.timestamp.ToNanoseconds() for s in states] == [t.timestamp.ToNanoseconds() for t in truths]
     assert all(s.odometry_valid and s.balancing and s.battery_v == pytest.approx(25.2) for s in states)
-    driving = [(s.measured_speed_mps, t.speed_mps) for s, t in zip(states, truths) if t.speed_mps > 0.2]
+    driving = [(s.measured_speed_mps, t.speed_mps) for s, t in zip(states, truths, strict=True) if t.speed_mps > 0.2]
     assert driving and all(abs(meas - true) < 0.02 for meas, true in driving)
     trees = [r.decode() for r in read_messages(sim_truth_recording, ["executive/tree"])]
     assert all("robot/state" in {i.topic for i in snap.inputs} for snap in trees)

@@ -63,11 +63,11 @@ def test_tum_file_round_trips_poses(tmp_path):
              for k in range(5)]
     stamps = [0.0, 0.066666667, 0.133333333, 0.2, 0.266666667]
     path = write_tum(tmp_path / "truth.txt", stamps, poses)
-    lines = [l for l in path.read_text().splitlines() if not l.startswith("#")]
+    lines = [line for line in path.read_text().splitlines() if not line.startswith("#")]
     assert len(lines) == 5 and len(lines[0].split()) == 8
     read_stamps, read_poses = read_tum(path)
     assert read_stamps == pytest.approx(stamps)
-    for a, b in zip(poses, read_poses):
+    for a, b in zip(poses, read_poses, strict=True):
         assert np.allclose(a, b, atol=1e-6)
 
 

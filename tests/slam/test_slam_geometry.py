@@ -19,8 +19,8 @@ def _square_loop(n_side: int = 5, step_m: float = 0.5) -> list[np.ndarray]:
     """Poses driving a square and turning left at each corner, ending back at the start."""
     poses = []
     T = np.eye(4)
-    for side in range(4):
-        for k in range(n_side):
+    for _ in range(4):
+        for _ in range(n_side):
             poses.append(T.copy())
             T = T @ make_transform(np.eye(3), (step_m, 0.0, 0.0))
         T = T @ make_transform(rot_z(math.pi / 2), (0.0, 0.0, 0.0))
@@ -32,7 +32,7 @@ def test_pose_graph_loop_edge_pulls_drifted_chain_back_to_truth():
     rng = np.random.default_rng(3)
     # Odometry with a small yaw bias per step: the chain drifts away from the square.
     drift = make_transform(rot_z(math.radians(1.5)), (0.0, 0.01, 0.0))
-    odometry = [invert_transform(a) @ b @ drift for a, b in zip(truth[:-1], truth[1:])]
+    odometry = [invert_transform(a) @ b @ drift for a, b in zip(truth[:-1], truth[1:], strict=True)]
     chained = [truth[0]]
     for step in odometry:
         chained.append(chained[-1] @ step)
@@ -51,9 +51,10 @@ def test_pose_graph_loop_edge_pulls_drifted_chain_back_to_truth():
 
 def test_pose_graph_without_loop_keeps_the_odometry_chain():
     truth = _square_loop(3)
-    edges = [Edge(i, i + 1, invert_transform(a) @ b) for i, (a, b) in enumerate(zip(truth[:-1], truth[1:]))]
+    edges = [Edge(i, i + 1, invert_transform(a) @ b)
+             for i, (a, b) in enumerate(zip(truth[:-1], truth[1:], strict=True))]
     corrected = optimise_pose_graph(truth, edges)
-    for a, b in zip(corrected, truth):
+    for a, b in zip(corrected, truth, strict=True):
         np.testing.assert_allclose(a, b, atol=1e-6)
 
 
@@ -119,7 +120,7 @@ def test_hamming_matches_opencv_norm():
     rng = np.random.default_rng(2)
     a = rng.integers(0, 256, (20, 32), dtype=np.uint8)
     b = rng.integers(0, 256, (20, 32), dtype=np.uint8)
-    expected = [cv2.norm(x, y, cv2.NORM_HAMMING) for x, y in zip(a, b)]
+    expected = [cv2.norm(x, y, cv2.NORM_HAMMING) for x, y in zip(a, b, strict=True)]
     np.testing.assert_array_equal(hamming(a, b), expected)
 
 
