@@ -22,7 +22,8 @@ import zenoh
 
 from bus.envelope import BadEnvelopeError, Envelope
 from bus.envelope import pack as pack_envelope
-from bus.node import LIVELINESS_PREFIX, Bus, encoding_for, expected_encoding
+from bus.node import Bus, encoding_for, expected_encoding
+from bus.wait import Liveliness, wait_for_subscriber  # noqa: F401 - soak.py imports them from here
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import TOPICS
 from common.recording import RecordingError, read_messages
@@ -136,47 +137,6 @@ def sk8o_cmd(*args: str) -> list[str]:
 
 
 # --- liveliness -----------------------------------------------------------------------------------
-
-
-class Liveliness:
-    """Which nodes' liveliness tokens are visible now; waits are on events, never sleeps."""
-
-    def __init__(self, bus: Bus) -> None:
-        self._cond = threading.Condition()
-        self.alive: dict[str, bool] = {}
-        self.changes: dict[str, int] = collections.Counter()
-        key = bus.key(f"{LIVELINESS_PREFIX}/*")
-        self._sub = bus.session.liveliness().declare_subscriber(key, self._on_sample, history=True)
-
-    def _on_sample(self, sample: zenoh.Sample) -> None:
-        name = str(sample.key_expr).rsplit("/", 1)[-1]
-        with self._cond:
-            self.alive[name] = sample.kind == zenoh.SampleKind.PUT
-            self.changes[name] += 1
-            self._cond.notify_all()
-
-    def wait(self, names, alive: bool = True, timeout_s: float = 30.0) -> bool:
-        names = [names] if isinstance(names, str) else list(names)
-        with self._cond:
-            return self._cond.wait_for(lambda: all(self.alive.get(n, False) == alive for n in names), timeout_s)
-
-    def close(self) -> None:
-        try:
-            self._sub.undeclare()
-        except Exception:  # noqa: BLE001 - the session may be gone
-            pass
-
-
-def wait_for_subscriber(bus: Bus, probe_topic: str, timeout_s: float = 30.0) -> bool:
-    """Block until some session subscribes a key only the recorder's `sk8o/<robot>/**` matches."""
-    pub = bus.session.declare_publisher(bus.key(probe_topic))
-    matched = threading.Event()
-    listener = pub.declare_matching_listener(lambda s: matched.set() if s.matching else None)
-    try:
-        return pub.matching_status.matching or matched.wait(timeout_s)
-    finally:
-        listener.undeclare()
-        pub.undeclare()
 
 
 # --- the chaos node -------------------------------------------------------------------------------

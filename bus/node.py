@@ -61,6 +61,7 @@ class TopicStats:
     future_stamp: int = 0
     refused: int = 0  # well-formed but refused by a check of its contents or its sender
     callback_errors: int = 0
+    skipped: int = 0  # received, then superseded by a newer message before it was processed
     last_error: str = ""
 
     @property
@@ -184,7 +185,8 @@ class Publisher(Generic[M]):
 
     def matching(self) -> bool:
         """True when at least one subscriber matches this publisher."""
-        return bool(self._pub.matching_status.matching)
+        # zenoh's stub says bool; at runtime this is a MatchingStatus with a .matching field
+        return bool(self._pub.matching_status.matching)  # type: ignore[attr-defined]
 
     def close(self) -> None:
         self._pub.undeclare()
@@ -284,7 +286,7 @@ class Node:
         self._closables.append(sub)
 
     def latest(self, name: str) -> LatestReader:
-        reader = LatestReader(self, lookup_topic(name))
+        reader: LatestReader[Message] = LatestReader(self, lookup_topic(name))
         self._closables.append(reader)
         return reader
 
@@ -321,6 +323,11 @@ class Node:
         self._stats[topic_name].refused += 1
         self._report(topic_name, f"refused: {why}")
 
+    def count_skipped(self, topic_name: str, count: int) -> None:
+        """``count`` messages of a newest-only input were never processed (a newer one came first)."""
+        if count > 0:
+            self._stats[topic_name].skipped += count
+
     def _report(self, topic_name: str, text: str) -> None:
         self._stats[topic_name].last_error = text
         if topic_name not in self._logged_error:
@@ -329,7 +336,7 @@ class Node:
                         self.name, topic_name, text)
 
     # --- time -------------------------------------------------------------------------------------
-    def every(self, period_s: float, fn: Callable[[], None], name: str | None = None) -> threading.Thread:
+    def every(self, period_s: float, fn: Callable[[], object], name: str | None = None) -> threading.Thread:
         """Run ``fn`` every ``period_s`` of the node's clock on a thread of its own.
 
         Deadlines advance by whole periods, so a slow call is followed by catch-up calls rather than
@@ -376,7 +383,8 @@ class Node:
         for name, st in sorted(self._stats.items()):
             d.topics.add(topic=name, published=st.published, received=st.received, malformed=st.malformed,
                          wrong_type=st.wrong_type, future_stamp=st.future_stamp, refused=st.refused,
-                         callback_errors=st.callback_errors, last_error=st.last_error[:200])
+                         callback_errors=st.callback_errors, last_error=st.last_error[:200],
+                         skipped=st.skipped)
             dropped = st.dropped + st.callback_errors
             if dropped > self._reported_drops.get(name, 0):
                 d.warnings.append(f"{name}: {dropped - self._reported_drops.get(name, 0)} dropped since the "

@@ -257,18 +257,20 @@ class PlannedPath(_message.Message):
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., frame_id: _Optional[str] = ..., ok: _Optional[bool] = ..., reason: _Optional[str] = ..., points: _Optional[_Iterable[_Union[Point2, _Mapping]]] = ..., start: _Optional[_Union[Point2, _Mapping]] = ..., goal: _Optional[_Union[Point2, _Mapping]] = ..., planner: _Optional[str] = ..., search_pass: _Optional[str] = ..., length_m: _Optional[float] = ..., plan_id: _Optional[int] = ..., trigger: _Optional[str] = ...) -> None: ...
 
 class VelocityCommand(_message.Message):
-    __slots__ = ("timestamp", "speed_mps", "yaw_rate_rps", "source", "active")
+    __slots__ = ("timestamp", "speed_mps", "yaw_rate_rps", "source", "active", "frame_stamp")
     TIMESTAMP_FIELD_NUMBER: _ClassVar[int]
     SPEED_MPS_FIELD_NUMBER: _ClassVar[int]
     YAW_RATE_RPS_FIELD_NUMBER: _ClassVar[int]
     SOURCE_FIELD_NUMBER: _ClassVar[int]
     ACTIVE_FIELD_NUMBER: _ClassVar[int]
+    FRAME_STAMP_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     speed_mps: float
     yaw_rate_rps: float
     source: str
     active: bool
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., source: _Optional[str] = ..., active: _Optional[bool] = ...) -> None: ...
+    frame_stamp: _timestamp_pb2.Timestamp
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., source: _Optional[str] = ..., active: _Optional[bool] = ..., frame_stamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ...) -> None: ...
 
 class EStop(_message.Message):
     __slots__ = ("timestamp", "engaged", "reason", "source")
@@ -283,7 +285,7 @@ class EStop(_message.Message):
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., engaged: _Optional[bool] = ..., reason: _Optional[str] = ..., source: _Optional[str] = ...) -> None: ...
 
 class MotorCommand(_message.Message):
-    __slots__ = ("timestamp", "speed_mps", "yaw_rate_rps", "mode", "reason", "limited")
+    __slots__ = ("timestamp", "speed_mps", "yaw_rate_rps", "mode", "reason", "limited", "frame_stamp")
     class Mode(int, metaclass=_enum_type_wrapper.EnumTypeWrapper):
         __slots__ = ()
         ZERO: _ClassVar[MotorCommand.Mode]
@@ -302,13 +304,15 @@ class MotorCommand(_message.Message):
     MODE_FIELD_NUMBER: _ClassVar[int]
     REASON_FIELD_NUMBER: _ClassVar[int]
     LIMITED_FIELD_NUMBER: _ClassVar[int]
+    FRAME_STAMP_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     speed_mps: float
     yaw_rate_rps: float
     mode: MotorCommand.Mode
     reason: str
     limited: bool
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., mode: _Optional[_Union[MotorCommand.Mode, str]] = ..., reason: _Optional[str] = ..., limited: _Optional[bool] = ...) -> None: ...
+    frame_stamp: _timestamp_pb2.Timestamp
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., mode: _Optional[_Union[MotorCommand.Mode, str]] = ..., reason: _Optional[str] = ..., limited: _Optional[bool] = ..., frame_stamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ...) -> None: ...
 
 class RobotState(_message.Message):
     __slots__ = ("timestamp", "battery_v", "balance_mode", "balancing", "measured_speed_mps", "measured_yaw_rate_rps", "odometry_valid")
@@ -507,7 +511,7 @@ class ClockTick(_message.Message):
     def __init__(self, now: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., rate: _Optional[float] = ..., paused: _Optional[bool] = ...) -> None: ...
 
 class TopicCounters(_message.Message):
-    __slots__ = ("topic", "published", "received", "malformed", "wrong_type", "future_stamp", "refused", "callback_errors", "last_error")
+    __slots__ = ("topic", "published", "received", "malformed", "wrong_type", "future_stamp", "refused", "callback_errors", "last_error", "skipped")
     TOPIC_FIELD_NUMBER: _ClassVar[int]
     PUBLISHED_FIELD_NUMBER: _ClassVar[int]
     RECEIVED_FIELD_NUMBER: _ClassVar[int]
@@ -517,6 +521,7 @@ class TopicCounters(_message.Message):
     REFUSED_FIELD_NUMBER: _ClassVar[int]
     CALLBACK_ERRORS_FIELD_NUMBER: _ClassVar[int]
     LAST_ERROR_FIELD_NUMBER: _ClassVar[int]
+    SKIPPED_FIELD_NUMBER: _ClassVar[int]
     topic: str
     published: int
     received: int
@@ -526,7 +531,8 @@ class TopicCounters(_message.Message):
     refused: int
     callback_errors: int
     last_error: str
-    def __init__(self, topic: _Optional[str] = ..., published: _Optional[int] = ..., received: _Optional[int] = ..., malformed: _Optional[int] = ..., wrong_type: _Optional[int] = ..., future_stamp: _Optional[int] = ..., refused: _Optional[int] = ..., callback_errors: _Optional[int] = ..., last_error: _Optional[str] = ...) -> None: ...
+    skipped: int
+    def __init__(self, topic: _Optional[str] = ..., published: _Optional[int] = ..., received: _Optional[int] = ..., malformed: _Optional[int] = ..., wrong_type: _Optional[int] = ..., future_stamp: _Optional[int] = ..., refused: _Optional[int] = ..., callback_errors: _Optional[int] = ..., last_error: _Optional[str] = ..., skipped: _Optional[int] = ...) -> None: ...
 
 class SenderSkew(_message.Message):
     __slots__ = ("sender", "skew_s", "samples")

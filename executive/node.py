@@ -7,13 +7,16 @@ itself and publishes through it, so live and simulated runs put identical messag
 from __future__ import annotations
 
 import logging
+import threading
 import time
-from typing import Iterable
+from typing import Any, Iterable
 
 from foxglove_schemas_protobuf.Log_pb2 import Log
 
 from bus import Bus, Clock, Node
 from bus_schemas import sk8o_msgs_pb2 as m
+from common.clock import SimClock, nanoseconds
+from common.received import Received
 from executive.inputs import INPUT_TOPICS, InputCollector
 from executive.mission.model import Mission
 from executive.runtime import Executive, TickResult
@@ -30,8 +33,13 @@ class BusInputs(InputCollector):
     def __init__(self, node: Node, topics: Iterable[str] = INPUT_TOPICS) -> None:
         super().__init__()
         self.on_refused = node.refuse
+        self.pose_arrived = threading.Event()  # set by every accepted slam/pose: a tick can decide on it now
         for t in topics:  # a grid from a sender that may not publish one is refused and counted
-            node.subscribe(t, self.offer, only_senders=True)
+            node.subscribe(t, self._offer_pose if t == "slam/pose" else self.offer, only_senders=True)
+
+    def _offer_pose(self, received: Received) -> None:
+        self.offer(received)
+        self.pose_arrived.set()
 
 
 class ExecutivePublisher:
@@ -105,7 +113,43 @@ class ExecutiveNode(Node):
         return result
 
     def start(self) -> None:
-        self.every(self.period_s, self.tick_once, name="tick")
+        """Tick on the node clock. On live time a new pose triggers the tick at once (at most one
+        extra tick per half period), so a decision follows its camera frame by SLAM's latency, not
+        by up to a whole timer period more; without poses the timer keeps the period. Simulated
+        clocks tick on the plain timer: deterministic, as lockstep runs need."""
+        if isinstance(self.clock, SimClock):
+            self.every(self.period_s, self.tick_once, name="tick")
+            return
+        th = threading.Thread(target=self._tick_on_pose, name="executive:tick", daemon=True)
+        th.start()
+        self._threads.append(th)
+
+    def _tick_on_pose(self) -> None:
+        period_ns = nanoseconds(self.period_s)
+        last_ns = self.clock.now_ns()
+        deadline_ns = last_ns + period_ns
+        pose = self.inputs.pose_arrived
+        pending = False  # a pose came that no tick has seen yet
+        while not self.stop_event.is_set():
+            wake_ns = last_ns + period_ns // 2 if pending else deadline_ns
+            if pose.wait(min(max((wake_ns - self.clock.now_ns()) / 1e9, 0.0), 0.5)):
+                pose.clear()
+                pending = True
+            if self.stop_event.is_set():
+                break
+            now = self.clock.now_ns()
+            if not (now >= deadline_ns or (pending and now - last_ns >= period_ns // 2)):
+                continue
+            try:
+                self.tick_once()
+            except Exception as exc:  # noqa: BLE001 - counted like a timer's error; the loop goes on
+                self._stats["timer:tick"].callback_errors += 1
+                self._report("timer:tick", f"{type(exc).__name__}: {exc}")
+            if self.clock.now_ns() > deadline_ns + period_ns:
+                self.timer_overruns += 1
+            pending = False
+            last_ns = now
+            deadline_ns = now + period_ns
 
     def close(self) -> None:
         if not self.bus._closed:
@@ -120,7 +164,7 @@ class ExecutiveNode(Node):
         return max(self.tick_overruns, self.timer_overruns)
 
     def stats(self) -> dict:
-        s = super().stats()
+        s: dict[str, Any] = super().stats()
         s["executive"] = {"ticks": self.executive.tick_count, "tick_overruns": self.tick_overruns,
                           "last_tick_ms": round(self.last_tick_ms, 3)}
         return s

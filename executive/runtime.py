@@ -175,6 +175,8 @@ class Executive:
         command = m.VelocityCommand(speed_mps=ctx.out.speed_mps, yaw_rate_rps=ctx.out.yaw_rate_rps,
                                     source=ctx.out.command_source or "executive:idle")
         command.timestamp.FromNanoseconds(snapshot.now_ns)
+        if snapshot.pose is not None:  # the frame this decision saw: frame -> motor latency
+            command.frame_stamp.CopyFrom(snapshot.pose.timestamp)
         snap = self._snapshot(snapshot, command)
         status = self.status(snapshot)
         key = (status.state, status.reason, status.active_skill, self._replies)

@@ -43,6 +43,7 @@ class PerceptionNode:
         self.pose_arrived = threading.Event()
         self.control_applied = threading.Event()
         self._last_seq = -1
+        self._last_sender = ""
         node.subscribe("camera/rgbd", self._on_frame)
         node.subscribe(self.core.config.pose_topic, self._on_pose)
         node.subscribe("perception/control", self._on_control)
@@ -75,7 +76,9 @@ class PerceptionNode:
         received = self._frame
         if received is None or received.seq == self._last_seq:
             return False
-        self._last_seq = received.seq
+        if 0 < self._last_seq < received.seq and received.sender == self._last_sender:
+            self.node.count_skipped("camera/rgbd", received.seq - self._last_seq - 1)
+        self._last_seq, self._last_sender = received.seq, received.sender
         self.frame_arrived.clear()
         pose = self._pose
         T = pose_from_msg(pose.topic, pose.msg) if pose is not None else None
@@ -93,8 +96,12 @@ class PerceptionNode:
         with self._lock:
             grid = self.core.grid_message(now)
             status = self.core.status_message(now)
+            # Again with every grid: a SLAM that (re)starts after the floor was found aligns with it.
+            floor = self.core.floor_message(now) if self.core.floor is not None else None
         self.node.publish("map/grid", grid, now)
         self.node.publish("perception/status", status, now)
+        if floor is not None:
+            self.node.publish("perception/floor", floor, now)
 
     def stats(self) -> dict:
         with self._lock:

@@ -31,7 +31,8 @@ class SlamNode(Node):
         self.bad_frames = 0
         self._frame: Received | None = None
         self._last_seq = 0
-        self._last_state = None
+        self._last_sender = ""
+        self._last_state: m.TrackingStatus.State | None = None
         self._last_tracking_ns = 0
         self._wake = threading.Event()
         self.subscribe("camera/rgbd", self._on_frame)
@@ -61,7 +62,9 @@ class SlamNode(Node):
             r = self._frame
             if r is None or r.seq == self._last_seq:
                 continue
-            self._last_seq = r.seq
+            if 0 < self._last_seq < r.seq and r.sender == self._last_sender:
+                self.count_skipped("camera/rgbd", r.seq - self._last_seq - 1)
+            self._last_seq, self._last_sender = r.seq, r.sender
             try:
                 self.process(r.msg)
             except Exception as exc:  # noqa: BLE001 - keep tracking the next frame

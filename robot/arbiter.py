@@ -23,7 +23,7 @@ import enum
 import math
 import threading
 from dataclasses import dataclass
-from typing import NamedTuple, Protocol
+from typing import NamedTuple, Protocol, cast
 
 from bus.node import Bus, Node, Received
 from bus_schemas import sk8o_msgs_pb2 as m
@@ -80,6 +80,7 @@ class MotorOutput(NamedTuple):
     mode: Mode
     reason: str = ""
     limited: bool = False
+    frame_stamp_ns: int = 0  # the camera frame behind the autonomy command passed on (0: none)
 
 
 def _finite(cmd: VelocityLike) -> bool:
@@ -108,6 +109,7 @@ class Arbiter:
         self._auto: tuple[float, float] | None = None
         self._auto_ns: int | None = None
         self._auto_bad = False
+        self._auto_frame_ns = 0
         self._manual: tuple[float, float] = (0.0, 0.0)
         self._manual_ns: int | None = None
         self._manual_bad = False
@@ -115,8 +117,10 @@ class Arbiter:
         self._estop_reason = ""
         self.rejected = 0  # non-finite commands replaced by zero
 
-    def on_auto(self, cmd: VelocityLike, now_ns: int) -> None:
-        """A fresh autonomy command, received at ``now_ns``."""
+    def on_auto(self, cmd: VelocityLike, now_ns: int, frame_stamp_ns: int = 0) -> None:
+        """A fresh autonomy command, received at ``now_ns``; ``frame_stamp_ns``: the camera frame it
+        was computed from (carried to `cmd/motors` for latency measurement)."""
+        self._auto_frame_ns = int(frame_stamp_ns)
         self._auto_bad = not _finite(cmd)
         self.rejected += self._auto_bad
         self._auto = (0.0, 0.0) if self._auto_bad else (float(cmd.speed_mps), float(cmd.yaw_rate_rps))
@@ -187,8 +191,8 @@ class Arbiter:
             # not aligned yet): the robot is blind, whatever the executive thinks.
             pose_fresh = self._pose_ns is not None and now_ns - self._pose_ns <= self.pose_timeout_ns
             if not (self._tracking_good and pose_fresh):
-                return self._blind(*self._auto)
-        return self._clipped(*self._auto, Mode.AUTO, "")
+                return self._blind(*self._auto)._replace(frame_stamp_ns=self._auto_frame_ns)
+        return self._clipped(*self._auto, Mode.AUTO, "")._replace(frame_stamp_ns=self._auto_frame_ns)
 
     def _blind(self, speed: float, yaw_rate: float) -> MotorOutput:
         """Blind: at most a retrace (skills.safety_rules), whatever autonomy asks: reversing, at most
@@ -209,6 +213,13 @@ class Arbiter:
 
 
 INPUTS = ("cmd/auto", "cmd/manual", "cmd/estop", "cmd/estop/clear", "slam/pose", "slam/tracking")
+
+
+def _received_ns(r: Received) -> int:
+    """When ``r`` arrived (``Received`` fills it in from the stamp when it is not given)."""
+    if r.received_ns is None:
+        raise ValueError(f"{r.topic}: message without a receipt time")
+    return r.received_ns
 
 
 class ArbiterNode(Node):
@@ -237,6 +248,7 @@ class ArbiterNode(Node):
         self._last_mode: Mode | None = None
         self._received: dict[str, int] = {name: 0 for name in INPUTS}
         self.steps = 0
+        self._publish_on_auto = run_timer  # stepped by a caller (lockstep, tests): the caller decides
         self.publisher("cmd/motors")
         self.subscribe("cmd/auto", self._on_auto)
         self.subscribe("cmd/manual", self._on_manual)
@@ -250,8 +262,11 @@ class ArbiterNode(Node):
     # --- inputs (Zenoh threads) ----------------------------------------------------------
     def _on_auto(self, r: Received) -> None:
         with self._lock:
-            self.core.on_auto(r.msg, self.clock.now_ns())
+            frame_ns = r.msg.frame_stamp.ToNanoseconds() if r.msg.HasField("frame_stamp") else 0
+            self.core.on_auto(r.msg, self.clock.now_ns(), frame_ns)
             self._count("cmd/auto")
+        if self._publish_on_auto:
+            self.step(fresh=True)  # pass a new decision on at once, not at the next timer period
 
     def _on_manual(self, r: Received) -> None:
         with self._lock:
@@ -280,12 +295,12 @@ class ArbiterNode(Node):
 
     def _on_pose(self, r: Received) -> None:
         with self._lock:
-            self.core.on_pose(r.received_ns, r.msg.timestamp.ToNanoseconds() or r.stamp_ns)
+            self.core.on_pose(_received_ns(r), r.msg.timestamp.ToNanoseconds() or r.stamp_ns)
             self._count("slam/pose")
 
     def _on_tracking(self, r: Received) -> None:
         with self._lock:
-            self.core.on_tracking(r.received_ns, r.msg.state in GOOD_TRACKING)
+            self.core.on_tracking(_received_ns(r), r.msg.state in GOOD_TRACKING)
             self._count("slam/tracking")
 
     def _count(self, name: str) -> None:
@@ -303,21 +318,30 @@ class ArbiterNode(Node):
             return self._lock.wait_for(lambda: self.steps >= count, timeout_s)
 
     # --- output --------------------------------------------------------------------------
-    def step(self) -> MotorOutput:
-        """Evaluate now; publish when a period has passed or the mode changed."""
+    def step(self, fresh: bool = False) -> MotorOutput:
+        """Evaluate now; publish when a period has passed, the mode changed or (``fresh``) a new
+        autonomy command arrived. A fresh command restarts the period, so a 15 Hz executive gives
+        15 Hz on the motors, each command sent as soon as it is decided."""
         with self._lock:
             now_ns = self.clock.now_ns()
             out = self.core.output(now_ns)
-            on_time = self._next_pub_ns is None or now_ns >= self._next_pub_ns - self._slack_ns
+            on_time = fresh or self._next_pub_ns is None or now_ns >= self._next_pub_ns - self._slack_ns
             if on_time or out.mode != self._last_mode:
                 msg = m.MotorCommand(speed_mps=out.speed_mps, yaw_rate_rps=out.yaw_rate_rps,
-                                     mode=int(out.mode), reason=out.reason, limited=out.limited)
+                                     # Mode's values are MotorCommand.Mode's (see Mode)
+                                     mode=cast("m.MotorCommand.Mode", int(out.mode)),
+                                     reason=out.reason, limited=out.limited)
                 msg.timestamp.FromNanoseconds(now_ns)
+                if out.frame_stamp_ns:
+                    msg.frame_stamp.FromNanoseconds(out.frame_stamp_ns)
                 self.publish("cmd/motors", msg, stamp_ns=now_ns)
                 self._last_mode = out.mode
-                if on_time:
-                    late = self._next_pub_ns is None or now_ns - self._next_pub_ns > self.period_ns
-                    self._next_pub_ns = (now_ns if late else self._next_pub_ns) + self.period_ns
+                if fresh:
+                    self._next_pub_ns = now_ns + self.period_ns
+                elif on_time:
+                    next_ns = self._next_pub_ns
+                    late = next_ns is None or now_ns - next_ns > self.period_ns
+                    self._next_pub_ns = (now_ns if late or next_ns is None else next_ns) + self.period_ns
             self.steps += 1
             self._lock.notify_all()
             return out

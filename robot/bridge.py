@@ -6,8 +6,9 @@ executive, SLAM) loses its liveliness token, or when the pose source goes silent
 `slam/tracking` for ``pose_timeout_s``) in any mode but MANUAL, and only resumes once all are healthy
 again. It needs no executive and no arbiter to decide that. It also
 carries the robot's other LCM traffic onto the bus: joystick -> `cmd/manual` (the arbiter lets it
-override autonomy), the pad's e-stop and release buttons -> `cmd/estop` / `cmd/estop/clear`, and controller state -> `robot/state` (with the wheels' measured speed and yaw
-rate converted to SI by the same factors as the motion reference).
+override autonomy), the pad's e-stop and release buttons -> `cmd/estop` / `cmd/estop/clear`, and controller
+state -> `robot/state` (with the wheels' measured speed and yaw rate converted to SI by the same factors as
+the motion reference).
 
 ``BridgeCore`` is the pure decision (times passed in, no bus, no LCM); ``LcmBridge`` is the adapter.
 """
@@ -26,6 +27,7 @@ import zenoh
 from bus.node import LIVELINESS_PREFIX, Bus, Node, Received
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.lcm_gen.sk8o_lcm import joystick_t, motion_ref_t, robot_state_t
+from bus_schemas.lcm_link import DEFAULT_LCM_URL, JOYSTICK_CHANNEL, MOTION_REF_CHANNEL, ROBOT_STATE_CHANNEL
 from common.clock import Clock, nanoseconds
 from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from common.recording import McapRecordingWriter
@@ -33,7 +35,6 @@ from common.recording import McapRecordingWriter
 log = logging.getLogger("sk8o.robot.bridge")
 
 LCM_SCHEMA_DIR = Path(__file__).resolve().parents[1] / "bus_schemas" / "lcm"
-DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
 
 
 class ScaleConfigError(ValueError):
@@ -232,9 +233,9 @@ def state_to_msg(st: robot_state_t, scale: ReferenceScale | None = None) -> m.Ro
 
 @dataclass(frozen=True)
 class LcmChannels:
-    motion_ref: str = "SK8O_MOTION_REF"
-    joystick: str = "SK8O_JOYSTICK"
-    robot_state: str = "SK8O_ROBOT_STATE"
+    motion_ref: str = MOTION_REF_CHANNEL
+    joystick: str = JOYSTICK_CHANNEL
+    robot_state: str = ROBOT_STATE_CHANNEL
 
 
 def open_lcm(url: str):
@@ -307,6 +308,7 @@ class LcmBridge(Node):
     def _on_motors(self, r: Received) -> None:
         with self._lock:
             self.core.on_motors(r.msg.speed_mps, r.msg.yaw_rate_rps, r.msg.mode, self.clock.now_ns())
+        self.step(fresh=True)  # on to the wheels at once, not at the next period
 
     def _on_pose_source(self, r: Received) -> None:
         with self._lock:
@@ -381,20 +383,26 @@ class LcmBridge(Node):
         self.publish("robot/state", state_to_msg(st, self.core.scale))
 
     # --- output -----------------------------------------------------------------------------
-    def step(self) -> Reference:
-        """Evaluate now; send when a period has passed or the bridge's zeroing changed."""
+    def step(self, fresh: bool = False) -> Reference:
+        """Evaluate now; send when a period has passed, the bridge's zeroing changed or (``fresh``)
+        a new `cmd/motors` arrived; a fresh send restarts the period (15 Hz in, 15 Hz out)."""
         with self._lock:
+            if self._closed:
+                return Reference(0.0, 0.0, m.MotorCommand.ZERO, True, "bridge stopping")
             now_ns = self.clock.now_ns()
             ref = self.core.reference(now_ns)
-            on_time = self._next_pub_ns is None or now_ns >= self._next_pub_ns - self._slack_ns
+            on_time = fresh or self._next_pub_ns is None or now_ns >= self._next_pub_ns - self._slack_ns
             if on_time or ref.bridge_zero != self._last_zero:
                 if ref.bridge_zero != self._last_zero and ref.bridge_zero and self._last_zero is not None:
                     log.warning("%s: zero references: %s", self.name, ref.reason)
                 self._send(ref, now_ns)
                 self._last_zero = ref.bridge_zero
-                if on_time:
-                    late = self._next_pub_ns is None or now_ns - self._next_pub_ns > self.period_ns
-                    self._next_pub_ns = (now_ns if late else self._next_pub_ns) + self.period_ns
+                if fresh:
+                    self._next_pub_ns = now_ns + self.period_ns
+                elif on_time:
+                    next_ns = self._next_pub_ns
+                    late = next_ns is None or now_ns - next_ns > self.period_ns
+                    self._next_pub_ns = (now_ns if late or next_ns is None else next_ns) + self.period_ns
             return ref
 
     def _send(self, ref: Reference, now_ns: int) -> None:

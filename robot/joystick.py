@@ -67,9 +67,9 @@ class PadState:
         n = len(data) // JS_EVENT.itemsize
         events = np.frombuffer(data[: n * JS_EVENT.itemsize], JS_EVENT)
         kind = events["type"] & (0xFF ^ JS_INIT)
-        for number, value in zip(events["number"][kind == JS_AXIS], events["value"][kind == JS_AXIS]):
+        for number, value in zip(events["number"][kind == JS_AXIS], events["value"][kind == JS_AXIS], strict=True):
             self.axes[int(number)] = max(-1.0, float(value) / AXIS_FULL)
-        for number, value in zip(events["number"][kind == JS_BUTTON], events["value"][kind == JS_BUTTON]):
+        for number, value in zip(events["number"][kind == JS_BUTTON], events["value"][kind == JS_BUTTON], strict=True):
             self.buttons[int(number)] = int(value != 0)
 
 

@@ -17,6 +17,7 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from types import ModuleType
 from typing import Iterator
 
 import numpy as np
@@ -97,7 +98,7 @@ class RealSenseSource:
 
         self.settings = settings or RealSenseSettings()
         self.clock = clock or WallClock()
-        self._rs = None
+        self._rs: ModuleType | None = None  # pyrealsense2, once start() has imported it
         self._pipeline = None
         self._align = None
         self.depth_scale_m = DEPTH_MM_M

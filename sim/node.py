@@ -18,7 +18,7 @@ from __future__ import annotations
 import logging
 import threading
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal, overload
 
 import numpy as np
 
@@ -28,6 +28,7 @@ from common.clock import Clock, SimClock, WallClock, nanoseconds
 from common.geometry import fill_transform, invert_transform
 from sim.collision import nearest_obstacle
 from sim.dynamics import RobotState, Sk8oDynamics
+from sim.motor_board import LcmMotorBoard
 from sim.render import Renderer
 from sim.robot import RobotParams
 from sim.world import World
@@ -97,6 +98,13 @@ class SimCore:
         # Its own stream: the odometry noise leaves the trajectory of a seed unchanged.
         self._odometry_rng = np.random.default_rng([int(seed), 0x0D0])
         self._measured = (0.0, 0.0)
+
+    @overload
+    def step(self, motor_cmd: Any, dt_s: float, render: Literal[True] = ...,
+             stamp_ns: int | None = ...) -> tuple[RgbdFrame, Truth]: ...
+    @overload
+    def step(self, motor_cmd: Any, dt_s: float, render: bool = ...,
+             stamp_ns: int | None = ...) -> tuple[RgbdFrame | None, Truth]: ...
 
     def step(self, motor_cmd: Any, dt_s: float, render: bool = True,
              stamp_ns: int | None = None) -> tuple[RgbdFrame | None, Truth]:
@@ -219,7 +227,9 @@ class SimNode(Node):
                  mode: str = "realtime", params: RobotParams | None = None,
                  intrinsics: Intrinsics = D455_640x480, seed: int = 0, rate_hz: float = 15.0,
                  command_timeout_s: float = 0.3, lockstep_timeout_s: float = 2.0,
-                 name: str = "sim") -> None:
+                 name: str = "sim", motor_board: LcmMotorBoard | None = None) -> None:
+        """``motor_board``: take the references from SK8O's LCM link instead of `cmd/motors`, and
+        report the controller state there (the bridge carries it onto the bus as `robot/state`)."""
         if mode not in MODES:
             raise ValueError(f"sim mode '{mode}' is not one of {', '.join(MODES)}")
         if clock is None:
@@ -236,8 +246,13 @@ class SimNode(Node):
         self.lockstep_timeouts = 0
         self._cmd: tuple[float, float, int] | None = None  # speed, yaw rate, stamp
         self._cmd_cond = threading.Condition()
-        self.subscribe("cmd/motors", self._on_motors)
-        for topic in ("camera/rgbd", "sim/truth", "robot/state", "clock"):
+        self.motor_board = motor_board
+        if motor_board is None:
+            self.subscribe("cmd/motors", self._on_motors)
+            self.publisher("robot/state")
+        else:
+            self._closables.append(motor_board)
+        for topic in ("camera/rgbd", "sim/truth", "clock"):
             self.publisher(topic)
 
     def _on_motors(self, received: Received) -> None:
@@ -247,6 +262,8 @@ class SimNode(Node):
 
     def current_command(self) -> tuple[float, float]:
         """The newest motor references, or zero when none came within the command timeout."""
+        if self.motor_board is not None:
+            return self.motor_board.command()
         with self._cmd_cond:
             cmd = self._cmd
         if cmd is None:
@@ -270,7 +287,10 @@ class SimNode(Node):
             frame, truth = self.core.step(self.current_command(), self.period_s)
         self.publish("camera/rgbd", frame_to_msg(frame, source="sim"), stamp_ns=frame.stamp_ns)
         self.publish("sim/truth", truth_to_msg(truth), stamp_ns=truth.stamp_ns)
-        self.publish("robot/state", robot_state_msg(truth), stamp_ns=truth.stamp_ns)
+        if self.motor_board is not None:
+            self.motor_board.send_state(truth.stamp_ns, truth.measured_speed_mps, truth.measured_yaw_rate_rps)
+        else:
+            self.publish("robot/state", robot_state_msg(truth), stamp_ns=truth.stamp_ns)
         return truth
 
     def _publish_clock(self) -> None:
@@ -322,10 +342,12 @@ class SimNode(Node):
 
 
 def serve(world: str | World, bus: Bus | None = None, mode: str = "realtime", seed: int = 0,
-          width: int = 640, height: int = 480, steps: int | None = None, clock: Clock | None = None) -> int:
+          width: int = 640, height: int = 480, steps: int | None = None, clock: Clock | None = None,
+          motor_board: LcmMotorBoard | None = None) -> int:
     """Run the sim node until SIGINT/SIGTERM (or ``steps`` lockstep periods); exit status.
 
-    The body of ``sk8o node sim --world W``: ``world`` is a world name or YAML path.
+    The body of ``sk8o node sim --world W``: ``world`` is a world name or YAML path;
+    ``motor_board``: the LCM link instead of `cmd/motors` (the robot's own topology).
     """
     from bus.node import install_signal_handlers
     from sim.world import load_world
@@ -333,7 +355,7 @@ def serve(world: str | World, bus: Bus | None = None, mode: str = "realtime", se
     if isinstance(world, str):
         world = load_world(world)
     intrinsics = D455_640x480 if (width, height) == (640, 480) else D455_640x480.scaled(width, height)
-    node = SimNode(world, bus, clock, mode=mode, intrinsics=intrinsics, seed=seed)
+    node = SimNode(world, bus, clock, mode=mode, intrinsics=intrinsics, seed=seed, motor_board=motor_board)
     if mode == "realtime":
         node.start()
         node.spin()

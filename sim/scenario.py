@@ -19,7 +19,7 @@ import math
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Callable, cast
 
 import numpy as np
 from foxglove_schemas_protobuf.Log_pb2 import Log
@@ -185,7 +185,8 @@ class ScenarioRunner:
         self.writer = None
         if config.record:
             self.writer = McapRecordingWriter(config.record, metadata={
-                "mission": str(Path(config.mission).resolve()), "overrides": json.dumps(list(config.overrides)), "control_period_s": repr(PERIOD_S),
+                "mission": str(Path(config.mission).resolve()), "overrides": json.dumps(list(config.overrides)),
+                "control_period_s": repr(PERIOD_S),
                 "world": self.world.name, "seed": str(config.seed), "pose_source": config.pose_source,
                 "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot})
         for node in self.nodes.values():
@@ -212,7 +213,8 @@ class ScenarioRunner:
         self.collector.offer(received)
 
     def _record(self, topic: str, payload: bytes, stamp_ns: int, seq: int) -> None:
-        self.writer.write(topic, payload, self.clock.now_ns(), stamp_ns, seq)
+        if self.writer is not None:  # the tap is only installed with a writer
+            self.writer.write(topic, payload, self.clock.now_ns(), stamp_ns, seq)
 
     def _publish(self, node: str, topic: str, msg, stamp_ns: int, to_executive: bool = False) -> None:
         seq = self.nodes[node].publish(topic, msg, stamp_ns)
@@ -318,11 +320,15 @@ class ScenarioRunner:
                 if path.ok:
                     self.history.paths.append(np.array([(p.x, p.y) for p in path.points]))
 
-            self.arbiter.on_auto(result.command, now)
+            frame_ns = result.command.frame_stamp.ToNanoseconds() if result.command.HasField("frame_stamp") else 0
+            self.arbiter.on_auto(result.command, now, frame_ns)
             o = self.arbiter.output(now)
-            motor = m.MotorCommand(speed_mps=o.speed_mps, yaw_rate_rps=o.yaw_rate_rps, mode=int(o.mode),
-                                   reason=o.reason, limited=o.limited)
+            # robot.arbiter.Mode's values are MotorCommand.Mode's
+            motor = m.MotorCommand(speed_mps=o.speed_mps, yaw_rate_rps=o.yaw_rate_rps,
+                                   mode=cast("m.MotorCommand.Mode", int(o.mode)), reason=o.reason, limited=o.limited)
             motor.timestamp.FromNanoseconds(now)
+            if o.frame_stamp_ns:
+                motor.frame_stamp.FromNanoseconds(o.frame_stamp_ns)
             self._publish("arbiter", "cmd/motors", motor, now)
             if now >= next_diagnostics_ns:  # each node's counters, 1 Hz of sim time, as live nodes do
                 next_diagnostics_ns += nanoseconds(DIAGNOSTICS_PERIOD_S)

@@ -55,6 +55,12 @@ def register(sub: argparse._SubParsersAction) -> None:
             k.add_argument("--seed", type=int, default=0)
             k.add_argument("--width", type=int, default=640)
             k.add_argument("--height", type=int, default=480)
+            k.add_argument("--motor-link", choices=["bus", "lcm"], default="bus",
+                           help="where the motor references come from: cmd/motors on the bus (default), or "
+                           "the LCM motion_ref_t the bridge sends, as SK8O's motor controller receives them "
+                           "(then robot_state_t goes back over LCM)")
+            k.add_argument("--lcm-url", default=None, metavar="URL",
+                           help="LCM URL for --motor-link lcm (default udpm://239.255.76.67:7667?ttl=0)")
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
 
@@ -131,5 +137,19 @@ def _run_sim(args: argparse.Namespace) -> int:
         print("sk8o node sim: --clock-offset needs real time (a lockstep sim runs its own simulated clock)",
               file=sys.stderr)
         return 2
-    return serve(args.world, Bus(bus_config_from_args(args)), mode="lockstep" if args.lockstep else "realtime", seed=args.seed,
-                 width=args.width, height=args.height, clock=clock)
+    board = None
+    if args.motor_link == "lcm" and args.lockstep:
+        print("sk8o node sim: --motor-link lcm needs real time (a lockstep sim waits for cmd/motors on the bus)",
+              file=sys.stderr)
+        return 2
+    if args.motor_link == "lcm":
+        from bus_schemas.lcm_link import DEFAULT_LCM_URL
+        from sim.motor_board import LcmMotorBoard, MotorBoardError
+
+        try:
+            board = LcmMotorBoard(args.lcm_url or DEFAULT_LCM_URL)
+        except MotorBoardError as exc:
+            print(f"sk8o node sim: {exc}", file=sys.stderr)
+            return 2
+    return serve(args.world, Bus(bus_config_from_args(args)), mode="lockstep" if args.lockstep else "realtime",
+                 seed=args.seed, width=args.width, height=args.height, clock=clock, motor_board=board)

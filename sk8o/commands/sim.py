@@ -70,7 +70,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cover-camera", type=_cover, action="append", default=[], metavar="START:DURATION",
                    help="cover the lens from START for DURATION seconds of sim time, or X,Y,R:DURATION from when "
                         "the robot first comes within R m of the map point (X, Y) (repeatable)")
-    p.add_argument("--max-time", type=float, default=300.0, metavar="S", help="sim time limit (default 300 s)")
+    p.add_argument("--max-time", type=float, default=300.0, metavar="S",
+                   help="sim time limit (default 300 s; with --processes: wall time from launch, start-up included)")
+    p.add_argument("--processes", action="store_true",
+                   help="the robot's own topology: every node in its own process (camera/simulator, SLAM, "
+                   "perception, executive, arbiter, LCM bridge, recorder) meeting at a Zenoh router on a free "
+                   "loopback port, in real time; the simulator receives the bridge's motion_ref_t over real LCM "
+                   "as SK8O's motor board does. The summary adds frame->motor latency, dropped frames, tick "
+                   "overruns, CPU per process and start-up time")
+    p.add_argument("--start-order", choices=["dependency", "reverse"], default="dependency",
+                   help="with --processes: launch inputs before their consumers (default) or the reverse; "
+                   "every node waits for its inputs, so both run the mission")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     p.add_argument("--quiet", action="store_true", help="no live status line")
     add_bus_arguments(p)
@@ -109,6 +119,8 @@ def run(args: argparse.Namespace) -> int:
     if not args.mission.exists():
         print(f"sk8o sim: {args.mission}: no such mission file", file=sys.stderr)
         return 2
+    if args.processes:
+        return _run_processes(args)
     record = None
     if not args.no_record:
         record = args.record or _fresh_recording_path(args.mission.stem, args.world)
@@ -140,6 +152,57 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(summary.to_dict()))
     else:
         print(format_summary(summary))
+    return 0 if summary.success else 1
+
+
+def _run_processes(args: argparse.Namespace) -> int:
+    """`sk8o sim --processes`: the mission on the robot's process topology (robot/distributed.py)."""
+    from executive.mission import MissionErrors, load_mission
+    from executive.mission.worlds import mission_world
+    from robot.distributed import DistributedConfig, DistributedRun, format_distributed
+    from robot.topology import ROLES
+    from sim.world import WorldError, load_world
+    from sk8o.status import StatusLine
+
+    unsupported = [flag for flag, used in (("--pose-source truth", args.pose_source != "slam"),
+                                           ("--cover-camera", bool(args.cover_camera)),
+                                           ("--no-record", args.no_record)) if used]
+    if unsupported:
+        print(f"sk8o sim: --processes does not support {', '.join(unsupported)} (the summary is read from the "
+              "recording; the camera is the simulator process)", file=sys.stderr)
+        return 2
+    try:  # the same checks as a lockstep run, before any process starts
+        mission = load_mission(args.mission, overrides=args.set)
+        world = args.world or mission_world(mission) or "lab"
+        load_world(world)
+    except MissionErrors as exc:
+        for e in exc.errors:
+            print(e, file=sys.stderr)
+        return 2
+    except WorldError as exc:
+        print(f"sk8o sim: {exc}", file=sys.stderr)
+        return 2
+    record = args.record or _fresh_recording_path(args.mission.stem, args.world)
+    order = ROLES if args.start_order == "dependency" else tuple(reversed(ROLES))
+    cfg = DistributedConfig(mission=args.mission, record=Path(record), overrides=tuple(args.set), world=world,
+                            seed=args.seed, width=args.resolution[0], height=args.resolution[1],
+                            max_time_s=args.max_time, start_order=order)
+    line = StatusLine()
+    try:
+        summary = DistributedRun(cfg, status=None if args.quiet or args.json else line.update).run()
+    except RuntimeError as exc:
+        line.done()
+        _discard_unused(Path(record))
+        print(f"sk8o sim: {exc}", file=sys.stderr)
+        return 2
+    except BaseException:
+        _discard_unused(Path(record))
+        raise
+    line.done()
+    if args.json:
+        print(json.dumps(summary.to_dict()))
+    else:
+        print(format_distributed(summary))
     return 0 if summary.success else 1
 
 

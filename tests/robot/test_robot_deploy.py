@@ -108,9 +108,9 @@ def test_robot_and_executive_processes_exchange_over_a_router_in_client_mode(tmp
         robot = spawn("-m", "robot.launch", "--config", str(config))
         procs.append(robot)
         viewer = Node("viewer", Bus(BusConfig.isolated(connect=router_ep, mode="client")))
-        frames, motors = threading.Event(), []
+        frames, auto_seen = threading.Event(), threading.Event()
         viewer.subscribe("camera/rgbd", lambda r: frames.set())
-        viewer.subscribe("cmd/motors", lambda r: motors.append(r.msg))
+        viewer.subscribe("cmd/motors", lambda r: auto_seen.set() if r.msg.mode == m.MotorCommand.AUTO else None)
         expect_line(robot, "robot side running")
         executive = spawn(str(STUB), router_ep, "0.2", "0.15", "client", "slam")
         procs.append(executive)
@@ -121,7 +121,8 @@ def test_robot_and_executive_processes_exchange_over_a_router_in_client_mode(tmp
         assert moving.velocity_ref == pytest.approx(0.2 * 32.0)
         assert moving.yaw_rate_ref == pytest.approx(0.15 / (3.141592653589793 / 6), rel=1e-5)
         assert frames.wait(10.0), "camera/rgbd from the robot side never reached the laptop side"
-        assert any(cmd.mode == m.MotorCommand.AUTO for cmd in motors)
+        # The bridge passes each cmd/motors on at once: the LCM reference may beat the laptop's copy.
+        assert auto_seen.wait(5.0), "no AUTO cmd/motors reached the laptop side"
 
         executive.kill()
         t_zero, _ = refs.wait_for(lambda r: r.bridge_zero, after=t_moving)
