@@ -113,10 +113,10 @@ class ExecutiveNode(Node):
         return result
 
     def start(self) -> None:
-        """Tick on the node clock. On live time a new pose triggers the tick at once (at most one
-        extra tick per half period), so a decision follows its camera frame by SLAM's latency, not
-        by up to a whole timer period more; without poses the timer keeps the period. Simulated
-        clocks tick on the plain timer: deterministic, as lockstep runs need."""
+        """Tick on the node clock. On live time a new pose triggers the tick at once (ticks at least
+        half a period apart), so a decision follows its camera frame by SLAM's latency, not by up to
+        a whole timer period more; without poses the timer ticks every period (1.5 periods after a
+        tick on a pose). Simulated clocks tick on the plain timer: deterministic, as lockstep needs."""
         if isinstance(self.clock, SimClock):
             self.every(self.period_s, self.tick_once, name="tick")
             return
@@ -126,8 +126,8 @@ class ExecutiveNode(Node):
 
     def _tick_on_pose(self) -> None:
         period_ns = nanoseconds(self.period_s)
-        last_ns = self.clock.now_ns()
-        deadline_ns = last_ns + period_ns
+        deadline_ns = self.clock.now_ns() + period_ns
+        last_ns = deadline_ns - 2 * period_ns  # the first pose ticks at once
         pose = self.inputs.pose_arrived
         pending = False  # a pose came that no tick has seen yet
         while not self.stop_event.is_set():
@@ -147,9 +147,11 @@ class ExecutiveNode(Node):
                 self._report("timer:tick", f"{type(exc).__name__}: {exc}")
             if self.clock.now_ns() > deadline_ns + period_ns:
                 self.timer_overruns += 1
+            # After a tick on a pose, wait half a period longer for the next pose before ticking on the
+            # timer: a pose a little late then still gets its own tick instead of waiting behind one.
+            deadline_ns = now + (period_ns * 3 // 2 if pending else period_ns)
             pending = False
             last_ns = now
-            deadline_ns = now + period_ns
 
     def close(self) -> None:
         if not self.bus._closed:

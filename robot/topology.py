@@ -26,7 +26,7 @@ from bus.wait import Liveliness
 
 ROLES = ("router", "recorder", "sim", "bridge", "arbiter", "slam", "perception", "executive")
 """Every process of the simulated robot, in dependency order (inputs before their consumers)."""
-STOP_ORDER = ("executive", "perception", "slam", "arbiter", "sim", "bridge", "recorder", "router")
+STOP_ORDER = ("executive", "perception", "slam", "arbiter", "camera", "sim", "bridge", "recorder", "router")
 STOP_GRACE_S = 10.0
 _CLOCK_TICKS = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
 
@@ -99,6 +99,44 @@ class SimulatedRobot:
     def roles(self) -> list[Role]:
         names = [r for r in ROLES if (r != "router" or self.router) and (r != "recorder" or self.record)]
         return [self.role(n) for n in names]
+
+
+ROBOT_ROLES = ("recorder", "camera", "bridge", "arbiter", "slam", "perception", "executive")
+"""The robot's processes (`sk8o run --processes`), in dependency order; the router, when the robot
+uses one, is a service of its own (deploy/)."""
+
+
+@dataclass
+class RobotProcesses:
+    """The processes of `sk8o run --processes`: the same nodes as in simulation, the D455 as camera and
+    the bridge on the robot's LCM network; every process reads the robot config (bus, camera, LCM,
+    limits)."""
+
+    mission: Path
+    config: Path
+    overrides: tuple[str, ...] = ()
+    record: Path | None = None
+    record_topics: tuple[str, ...] = ()
+
+    def role(self, name: str) -> Role:
+        bus = ["--bus-config", str(self.config)]
+        if name == "recorder":
+            if self.record is None:
+                raise ValueError("no recording asked for")
+            topics = ["--topics", *self.record_topics] if self.record_topics else []
+            return Role(name, tuple(sk8o_argv("record", "-o", str(self.record), *topics, *bus)), "recorder")
+        if name in ("camera", "bridge", "arbiter"):
+            token = "realsense" if name == "camera" else name  # the node's own name on the bus
+            return Role(name, tuple(sk8o_argv("node", name, "--config", str(self.config))), token)
+        if name == "executive":
+            sets = [a for o in self.overrides for a in ("--set", o)]
+            return Role(name, tuple(sk8o_argv("node", "executive", str(self.mission), *sets, *bus)), "executive")
+        if name in ("slam", "perception"):
+            return Role(name, tuple(sk8o_argv("node", name, *bus)), name)
+        raise ValueError(f"unknown role '{name}' (roles: {', '.join(ROBOT_ROLES)})")
+
+    def roles(self) -> list[Role]:
+        return [self.role(n) for n in ROBOT_ROLES if n != "recorder" or self.record]
 
 
 class NodeProcess:
@@ -250,4 +288,5 @@ def _last_line(text: str) -> str:
     return lines[-1][:300] if lines else "(no output)"
 
 
-__all__ = ["LaunchError", "Launcher", "NodeProcess", "ROLES", "Role", "STOP_ORDER", "SimulatedRobot", "sk8o_argv"]
+__all__ = ["LaunchError", "Launcher", "NodeProcess", "ROBOT_ROLES", "ROLES", "Role", "RobotProcesses", "STOP_ORDER",
+           "SimulatedRobot", "sk8o_argv"]

@@ -15,6 +15,7 @@ NODES = {
     "arbiter": "manual vs auto, limits, watchdog, e-stop -> cmd/motors",
     "sim": "the simulator: cmd/motors in, camera/rgbd + sim/truth out",
     "bridge": "LCM motor bridge: cmd/motors -> robot references, joystick -> cmd/manual (= sk8o bridge)",
+    "camera": "the RealSense D455 of a robot config: camera/rgbd at 15 Hz (never a simulation)",
 }
 
 
@@ -42,6 +43,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                            help="integrate every N-th frame (default 1)")
             k.add_argument("--grid-period", type=float, default=1.5, metavar="S",
                            help="publish map/grid every S seconds (default 1.5)")
+        elif name in ("camera", "arbiter"):
+            k.add_argument("--config", type=Path, default=None, metavar="ROBOT_YAML",
+                           required=name == "camera",
+                           help="robot config YAML: its camera section (camera) or its limits and arbiter "
+                           "section (arbiter), and its bus section unless bus options are given here")
         elif name == "slam":
             k.add_argument("--backend", default="orb", help="tracker backend: orb (default) or orbslam3")
         elif name == "bridge":
@@ -110,11 +116,62 @@ def _run_slam(args: argparse.Namespace) -> int:
     return run_slam_node(bus_config_from_args(args), backend=args.backend, clock=_clock(args))
 
 
-def _run_arbiter(args: argparse.Namespace) -> int:
+def _robot_config(args: argparse.Namespace):
+    """The robot config named by --config (None without one); exits 2 with its positioned error."""
+    from robot.config import RobotConfigError, load_robot_config
+
+    if getattr(args, "config", None) is None:
+        return None
+    try:
+        return load_robot_config(args.config)
+    except (RobotConfigError, OSError) as exc:
+        raise SystemExit(f"sk8o node {args.node}: {exc}") from None
+
+
+def _node_bus(args: argparse.Namespace, config):
+    """The bus options given here, else the robot config's bus section, else the default."""
     from bus import Bus
+    from sk8o.commands.bridge import _bus_options_given
+
+    if config is not None and not _bus_options_given(args):
+        return Bus(config.bus)
+    return Bus(bus_config_from_args(args))
+
+
+def _run_arbiter(args: argparse.Namespace) -> int:
     from robot.arbiter import run
 
-    run(Bus(bus_config_from_args(args)), _clock(args))
+    config = _robot_config(args)
+    settings = {} if config is None else dict(
+        limits=config.limits, watchdog_s=config.watchdog_s, manual_hold_s=config.manual_hold_s,
+        pose_timeout_s=config.pose_timeout_s, rate_hz=config.arbiter_rate_hz)
+    run(_node_bus(args, config), _clock(args), **settings)
+    return 0
+
+
+def _run_camera(args: argparse.Namespace) -> int:
+    from bus.node import BusOpenError
+    from robot.realsense import RealSenseError, RealSenseNode
+
+    config = _robot_config(args)
+    if config is None or config.camera is None:
+        print(f"sk8o node camera: {args.config}: no camera section; the D455 needs one", file=sys.stderr)
+        return 2
+    try:
+        bus = _node_bus(args, config)
+    except BusOpenError as exc:
+        print(f"sk8o node camera: {exc}", file=sys.stderr)
+        return 2
+    try:
+        node = RealSenseNode(bus, _clock(args), settings=config.camera)
+    except RealSenseError as exc:
+        bus.close()
+        print(f"sk8o node camera: {exc}", file=sys.stderr)
+        return 2
+    try:
+        node.spin()
+    finally:
+        bus.close()
     return 0
 
 

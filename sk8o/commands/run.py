@@ -21,6 +21,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a mission parameter")
     p.add_argument("--record", type=Path, default=None, metavar="FILE",
                    help="record the bus to this MCAP file while the mission runs")
+    p.add_argument("--processes", action="store_true",
+                   help="every node in its own process (camera, bridge, arbiter, SLAM, perception, executive, "
+                   "recorder), launched and stopped in order by robot/topology.py - the topology "
+                   "'sk8o sim --processes' runs in simulation; logs go next to the recording or to runs/")
     p.set_defaults(func=run)
 
 
@@ -49,6 +53,8 @@ def run(args: argparse.Namespace) -> int:
     if config.camera is None:
         print(f"sk8o run: {args.config}: no camera configured; a mission needs the D455", file=sys.stderr)
         return 2
+    if args.processes:
+        return _run_processes(args, mission, config)
     from bus import Bus
 
     bus = Bus(config.bus)
@@ -86,3 +92,76 @@ def run(args: argparse.Namespace) -> int:
         stack.close()  # the bridge last: the motors hear a final zero
         if recorder is not None:
             recorder.close()
+
+
+def _run_processes(args: argparse.Namespace, mission, config) -> int:
+    """The robot's process topology (robot/topology.py): start in order, wait for the mission, stop in order."""
+    import threading
+    import time
+
+    from bus import Bus, Node
+    from bus.node import BusOpenError, install_signal_handlers
+    from bus.wait import Liveliness
+    from bus_schemas import sk8o_msgs_pb2 as m
+    from robot.distributed import RECORDED_TOPICS, TERMINAL
+    from robot.topology import ROBOT_ROLES, Launcher, LaunchError, RobotProcesses
+
+    fixed = [ep for ep in config.bus.listen if not ep.endswith(":0")]
+    if fixed:
+        print(f"sk8o run: {args.config}: bus.listen {fixed[0]} is a fixed endpoint, which only one process can "
+              "open; with --processes use mode: client and a router (deploy/robot.yaml), or a peer without listen "
+              "(the loopback rendezvous)", file=sys.stderr)
+        return 2
+    try:
+        bus = Bus(config.bus)
+    except BusOpenError as exc:
+        print(f"sk8o run: {exc}", file=sys.stderr)
+        return 2
+    logdir = (args.record.with_suffix(".logs") if args.record
+              else Path("runs") / f"{time.strftime('%Y%m%d-%H%M%S')}-{mission.name}.logs")
+    topology = RobotProcesses(mission=args.mission.resolve(), config=args.config.resolve(), overrides=tuple(args.set),
+                              record=args.record.resolve() if args.record else None, record_topics=RECORDED_TOPICS)
+    live = Liveliness(bus)
+    launcher = Launcher(topology.roles(), logdir, live)
+    watcher = Node("operator", bus)
+    done = threading.Event()
+    final: list = []
+
+    def on_status(r) -> None:
+        if r.sender == "executive" and r.msg.state in TERMINAL and not final:
+            final.append(r.msg)
+            done.set()
+
+    watcher.subscribe("executive/status", on_status)
+    install_signal_handlers(done)
+    try:
+        try:
+            launcher.start_all(ROBOT_ROLES)
+        except LaunchError as exc:
+            print(f"sk8o run: {exc}", file=sys.stderr)
+            return 2
+        print(f"running {mission.name} on {config.robot}: {len(launcher.procs)} processes, logs in {logdir} "
+              "(Ctrl-C stops, motors get zero)", flush=True)
+        while not done.wait(0.5):
+            gone = [p for p in launcher.procs.values() if not p.alive()]
+            if gone:
+                for p in gone:
+                    last = [line for line in p.errors().splitlines() if line.strip()]
+                    print(f"sk8o run: {p.label} exited with status {p.popen.returncode}: "
+                          f"{last[-1] if last else '(no output)'}", file=sys.stderr)
+                print(f"sk8o run: stopping every process (logs in {logdir})", file=sys.stderr)
+                # A node that could not start (exit 2: no camera, no LCM, bad config) is a start failure.
+                return 2 if any(p.popen.returncode == 2 for p in gone) else 1
+        if not final:
+            print(f"{mission.name}: stopped by the operator")
+            return 1
+        status = final[0]
+        print(f"{mission.name}: {m.MissionStatus.State.Name(status.state).lower()} {status.reason}")
+        return 0 if status.state == m.MissionStatus.SUCCEEDED else 1
+    finally:
+        launcher.stop_all()  # the executive first, the bridge last but one: the motors hear a final zero
+        watcher.close()
+        live.close()
+        bus.close()
+        launcher.kill_all()
+
