@@ -14,6 +14,8 @@ import time
 import pytest
 
 from bus_schemas.lcm_link import MOTION_REF_CHANNEL
+from executive.mission import load_mission
+from executive.mission.worlds import mission_world
 from robot.distributed import DistributedConfig, DistributedRun
 from robot.topology import ROLES
 from tests.conftest import REPO, python_env
@@ -94,3 +96,18 @@ def test_misuse_of_the_process_topology_is_one_line_and_exit_2(argv, says, tmp_p
     assert out.returncode == 2, out.stderr
     assert says in out.stderr and "Traceback" not in out.stderr
     assert not list(tmp_path.rglob("*.mcap"))  # nothing started, nothing left behind
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario", ["corridor_door", "thesis_lab"])
+def test_a_scenario_run_as_processes_has_the_lockstep_outcome(tmp_path, scenario):
+    """The lockstep suite's expectations (tests/scenarios), on the process topology (about 1.5 min each)."""
+    url = private_lcm_url()
+    check_lcm_loopback(url)
+    mission = REPO / "missions" / "scenarios" / f"{scenario}.yaml"
+    cfg = DistributedConfig(mission=mission, record=tmp_path / "run.mcap", width=320, height=240, max_time_s=240.0,
+                            lcm_url=url, world=mission_world(load_mission(mission)) or "lab")
+    summary = DistributedRun(cfg).run()
+    assert summary.success, (summary.result, summary.reason, summary.logs)
+    assert summary.contacts == 0 and not summary.safety_violations, summary.safety_violations[:3]
+    assert summary.distance_to_goal_m <= 0.2
