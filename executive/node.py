@@ -20,6 +20,7 @@ from common.received import Received
 from executive.inputs import INPUT_TOPICS, InputCollector
 from executive.mission.model import Mission
 from executive.runtime import Executive, TickResult
+from skills.planning.kernels import warm_up as warm_up_planner
 
 log = logging.getLogger("sk8o.executive")
 
@@ -96,6 +97,7 @@ class ExecutiveNode(Node):
         super().__init__("executive", bus, clock, owns_bus)
         self.period_s = 1.0 / rate_hz
         self.executive = Executive(mission, control_period_s=self.period_s)
+        warm_up_planner()  # compile the search kernels now, not inside the first control period
         self.inputs = BusInputs(self)
         self.out = ExecutivePublisher(self)
         self.tick_overruns = 0

@@ -1,8 +1,24 @@
 """Cell-level grid search: the thesis' two-pass BFS and an octile cost search.
 
-Both run in scipy's compiled graph routines over a graph built with array operations, so no
-Python code runs per grid cell. Both search known-free cells first and fall back to every cell
-that is not blocked, and say which pass found the route.
+Both search known-free cells first and fall back to every cell that is not blocked, and say
+which pass found the route. :func:`plan_bfs` and :func:`plan_astar` run the compiled kernels of
+:mod:`skills.planning.kernels` (one loop over a byte grid, numba) when numba is installed, else
+the scipy searches :func:`plan_bfs_reference` and :func:`plan_astar_reference`: scipy's compiled
+graph routines over a graph built with array operations, so no Python code runs per grid cell
+either way. The reference searches stay importable as the baseline the tests and
+benchmarks/planning.py compare against.
+
+Which path comes back when several are equally short:
+
+* BFS: the same path from both, cell for cell: the kernel keeps scipy's FIFO order and move order
+  (N, S, W, E, NW, NE, SW, SE), so each cell's parent is the first cell that discovered it.
+* A* (octile cost, optional cell cost): both return a least-cost path, equal in cost to within
+  float rounding, but not always the same cells. The kernel is a Dijkstra over FIFO queues:
+  among cells of equal cost the one queued first is settled first (with no cell cost, those
+  reached by a straight move before those reached diagonally), and a cell's parent is the first
+  settled cell that reached its final cost; a cell cost of more than ``kernels.MAX_COST_LEVELS``
+  values goes to A*, its ties in f to the larger g. The reference's ties fall where scipy's
+  Fibonacci-heap Dijkstra puts them.
 """
 
 from __future__ import annotations
@@ -15,6 +31,7 @@ from scipy.sparse import csr_array
 from scipy.sparse.csgraph import breadth_first_order, dijkstra
 
 from common.gridmap import OutsideGridError
+from skills.planning import kernels
 from skills.planning.graph import STEP_CELLS, GridGraph, build_grid_graph, walk_predecessors
 from skills.planning.result import (
     PASS_AVOIDING_SHADOWS,
@@ -91,7 +108,11 @@ def _blocked_endpoint(blocked: np.ndarray, start_rc: tuple[int, int], goal_rc: t
 
 def _found(planner: str, pass_name: str, graph: GridGraph, nodes: np.ndarray,
            start_rc: tuple[int, int], goal_rc: tuple[int, int]) -> PlanResult:
-    cells = graph.cells_of(nodes)
+    return _found_cells(planner, pass_name, graph.cells_of(nodes), start_rc, goal_rc)
+
+
+def _found_cells(planner: str, pass_name: str, cells: np.ndarray,
+                 start_rc: tuple[int, int], goal_rc: tuple[int, int]) -> PlanResult:
     return PlanResult(True, planner, pass_used=pass_name, cells=cells,
                       length_cells=path_length_cells(cells), start_rc=start_rc, goal_rc=goal_rc)
 
@@ -118,6 +139,34 @@ def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
              allow_unknown: bool = True, avoid: np.ndarray | None = None,
              relaxed: np.ndarray | None = None) -> PlanResult:
     """Thesis BFS: fewest 8-connected moves, known-free cells first, then any unblocked cell.
+
+    ``blocked`` is the inflated obstacle mask; ``known_free`` the cells the map has seen free
+    (None skips the first pass); ``allow_unknown=False`` skips the others; ``avoid`` marks unknown
+    cells to keep out of when a route exists without them. The result's ``pass_used`` says which
+    pass found the route. Runs the compiled kernel when numba is installed, else
+    :func:`plan_bfs_reference`; both return the same path.
+    """
+    if not kernels.available():
+        return plan_bfs_reference(blocked, known_free, start_rc, goal_rc, allow_unknown=allow_unknown,
+                                  avoid=avoid, relaxed=relaxed)
+    start_rc = (int(start_rc[0]), int(start_rc[1]))
+    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
+    _check_request(blocked, known_free, start_rc, goal_rc)
+    failure = _blocked_endpoint(blocked, start_rc, goal_rc, "bfs")
+    if failure is not None:
+        return failure
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid, relaxed):
+        cells = kernels.bfs_path(passable, start_rc, goal_rc)
+        if cells is not None:
+            return _found_cells("bfs", pass_name, cells, start_rc, goal_rc)
+    return _unreachable("bfs", known_free, start_rc, goal_rc, allow_unknown)
+
+
+def plan_bfs_reference(blocked: np.ndarray, known_free: np.ndarray | None,
+                       start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
+                       allow_unknown: bool = True, avoid: np.ndarray | None = None,
+                       relaxed: np.ndarray | None = None) -> PlanResult:
+    """:func:`plan_bfs` over scipy's graph BFS (the implementation before the compiled kernels).
 
     ``blocked`` is the inflated obstacle mask; ``known_free`` the cells the map has seen free
     (None skips the first pass); ``allow_unknown=False`` skips the others; ``avoid`` marks unknown
@@ -178,11 +227,51 @@ def _bounded_dijkstra(weighted: csr_array, start_node: int, goal_node: int,
         limit = limit * 2.0 if limit < 16.0 * (lower_bound + 8.0) else math.inf
 
 
+def _check_cost(blocked: np.ndarray, cell_cost: np.ndarray | None) -> None:
+    if cell_cost is not None:
+        if cell_cost.shape != blocked.shape:
+            raise PlanningError(f"cell_cost shape {cell_cost.shape} != grid shape {blocked.shape}")
+        if not np.all(np.isfinite(cell_cost)) or np.any(cell_cost < 0):
+            raise PlanningError("cell_cost must be finite and non-negative")
+
+
 def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
                start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
                cell_cost: np.ndarray | None = None, allow_unknown: bool = True,
                avoid: np.ndarray | None = None, relaxed: np.ndarray | None = None) -> PlanResult:
     """Least-cost 8-connected path with octile move lengths and an optional per-cell cost.
+
+    ``cell_cost`` (>= 0, e.g. from :func:`skills.planning.inflation.clearance_cost`) makes the
+    path keep away from obstacles like Nav2's inflation layer: a move costs its length x (1 + the
+    cost of the cell it enters). Returns a path of the least such cost (what A* with the octile
+    heuristic returns). Two passes like :func:`plan_bfs`. Runs the compiled kernels when numba is
+    installed (exact Dijkstra over FIFO queues, one pair per cost value; A* for a cost of many
+    values), else :func:`plan_astar_reference`; the two agree on the cost, not always on the
+    cells (ties).
+    """
+    if not kernels.available():
+        return plan_astar_reference(blocked, known_free, start_rc, goal_rc, cell_cost=cell_cost,
+                                    allow_unknown=allow_unknown, avoid=avoid, relaxed=relaxed)
+    start_rc = (int(start_rc[0]), int(start_rc[1]))
+    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
+    _check_request(blocked, known_free, start_rc, goal_rc)
+    _check_cost(blocked, cell_cost)
+    failure = _blocked_endpoint(blocked, start_rc, goal_rc, "astar")
+    if failure is not None:
+        return failure
+    cost = kernels.padded_cost(cell_cost) if cell_cost is not None and np.any(cell_cost) else None
+    for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid, relaxed):
+        cells = kernels.octile_path(passable, start_rc, goal_rc, cost)
+        if cells is not None:
+            return _found_cells("astar", pass_name, cells, start_rc, goal_rc)
+    return _unreachable("astar", known_free, start_rc, goal_rc, allow_unknown)
+
+
+def plan_astar_reference(blocked: np.ndarray, known_free: np.ndarray | None,
+                         start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
+                         cell_cost: np.ndarray | None = None, allow_unknown: bool = True,
+                         avoid: np.ndarray | None = None, relaxed: np.ndarray | None = None) -> PlanResult:
+    """:func:`plan_astar` over scipy's Dijkstra (the implementation before the compiled kernels).
 
     ``cell_cost`` (>= 0, e.g. from :func:`skills.planning.inflation.clearance_cost`) makes the
     path keep away from obstacles like Nav2's inflation layer. Returns the same optimal path as
@@ -192,11 +281,7 @@ def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
     start_rc = (int(start_rc[0]), int(start_rc[1]))
     goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
     _check_request(blocked, known_free, start_rc, goal_rc)
-    if cell_cost is not None:
-        if cell_cost.shape != blocked.shape:
-            raise PlanningError(f"cell_cost shape {cell_cost.shape} != grid shape {blocked.shape}")
-        if not np.all(np.isfinite(cell_cost)) or np.any(cell_cost < 0):
-            raise PlanningError("cell_cost must be finite and non-negative")
+    _check_cost(blocked, cell_cost)
     failure = _blocked_endpoint(blocked, start_rc, goal_rc, "astar")
     if failure is not None:
         return failure
