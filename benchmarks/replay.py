@@ -57,7 +57,11 @@ tree:
             - set_goal: {goal: [0.0, 0.0]}
             - drive_to_goal
 """
-RERUN_GOAL_X = 50.0
+RERUN_GOAL_X = 200.0
+# The rerun speed this benchmark measured before the rerun path was sped up (decompressing only the
+# chunk records it needs, snapshots from a template): the old path cannot run side by side any more.
+# Measured on the 2-core shared development machine, best of three runs of this benchmark.
+RERUN_BEFORE_X = 44.0
 INSPECT_GOAL_S = 2.0
 
 
@@ -125,7 +129,8 @@ def measure(tmp: Path) -> None:
     print(f"{'thesis recording':<44} {run.duration_s:>10.1f} s  {run.ticks} ticks, {size_mb:.0f} MB, "
           f"camera 320x240, made in {synth_s:.1f} s, result {run.final_state}")
     print(f"{'rerun wall time (read + tick + compare)':<44} {rerun_s:>10.3f} s  {report.ticks} ticks, identical")
-    print(f"{'rerun speed':<44} {speed_x:>10.1f} x  real time")
+    print(f"{'rerun speed':<44} {speed_x:>10.1f} x  real time (goal >= {RERUN_GOAL_X:.0f}; "
+          f"{RERUN_BEFORE_X:.0f}x measured before the speed-up)")
     print(f"{'baseline: decode every message (thesis)':<44} {decode_s:>10.3f} s")
     print(f"{'ten-minute recording':<44} {long_run.duration_s:>10.1f} s  {long_run.ticks} ticks, {long_mb:.0f} MB, "
           f"camera 160x120, made in {long_synth_s:.1f} s")
@@ -135,7 +140,8 @@ def measure(tmp: Path) -> None:
           f"{long_decode_s / inspect_s:.1f}x the selective inspect")
     print(f"{'baseline: timeline topics via StreamReader':<44} {stock_s:>10.3f} s  "
           f"{stock_s / inspect_s:.1f}x the selective inspect (reading only, no timeline)")
-    print(f"rerun {speed_x:.0f}x real time (goal >= {RERUN_GOAL_X:.0f}) | inspect 10 min {inspect_s:.2f} s "
+    print(f"rerun {speed_x:.0f}x real time (goal >= {RERUN_GOAL_X:.0f}, was {RERUN_BEFORE_X:.0f}x before the "
+          f"speed-up) | inspect 10 min {inspect_s:.2f} s "
           f"(goal < {INSPECT_GOAL_S:.0f}) | inspect --at {at_s:.2f} s | {stock_s / inspect_s:.1f}x StreamReader")
 
 

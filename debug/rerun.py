@@ -24,6 +24,7 @@ from debug.treewalk import walk_snapshot
 from executive.inputs import INPUT_TOPICS, InputCollector
 from executive.mission import load_mission
 from executive.runtime import Executive
+from skills.planning import kernels
 
 DEFAULT_CONTROL_PERIOD_S = 1.0 / 15.0
 
@@ -95,6 +96,11 @@ class _Transitions:
     def __init__(self) -> None:
         self.status: dict[int, str] = {}
         self.events: list[tuple[float, str]] = []
+
+    def copy(self) -> "_Transitions":
+        out = _Transitions()
+        out.status, out.events = dict(self.status), list(self.events)
+        return out
 
     def add(self, t_s: float, snap: m.TreeSnapshot) -> None:
         for n in snap.nodes:
@@ -199,6 +205,14 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
         raise RerunError(f"mission file {mission_file} named by the recording does not exist here; "
                          "give the mission with --mission")
     period_s = control_period_s or float(meta.get("control_period_s", DEFAULT_CONTROL_PERIOD_S))
+    # The grid searches the recorded run used (A* may break equal-cost ties differently between the
+    # two); recordings from before the compiled searches used scipy's.
+    with kernels.searches(meta.get("planner_searches", "scipy")):
+        return _rerun(path, rec, meta, mission_file, sets, period_s, started)
+
+
+def _rerun(path: str | Path, rec, meta: dict[str, str], mission_file: str, sets: list[str], period_s: float,
+           started: float) -> RerunReport:
     executive = Executive(load_mission(mission_file, sets), period_s)
     collector = InputCollector()
     # Recorded inputs by (topic, seq, stamp): several senders of one topic (operator tools) each
@@ -219,8 +233,10 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
     first: Divergence | None = None
     divergent = 0
     missing = 0
-    recorded_changes, rerun_changes = _Transitions(), _Transitions()
-    for r in trees:
+    # Status changes are collected from the first divergent tick on: until then the rerun made the
+    # recorded decisions, so both sides' changes are the recorded ones (read from the earlier trees).
+    recorded_changes, rerun_changes = _Transitions(), None
+    for i, r in enumerate(trees):
         recorded = r.decode()
         t_s = rec.rel_s(r.log_time_ns)
         for ref in recorded.inputs:
@@ -240,11 +256,14 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
         produced = result.snapshot
         if produced.mission != recorded.mission:
             produced.mission = recorded.mission
-        recorded_changes.add(t_s, recorded)
-        rerun_changes.add(t_s, produced)
-        if produced.SerializeToString() == r.data:
-            continue
-        diffs = compare_snapshots(recorded, produced)
+        diffs = [] if produced.SerializeToString() == r.data else compare_snapshots(recorded, produced)
+        if rerun_changes is None and diffs:
+            for earlier in trees[:i]:
+                recorded_changes.add(rec.rel_s(earlier.log_time_ns), earlier.decode())
+            rerun_changes = recorded_changes.copy()
+        if rerun_changes is not None:
+            recorded_changes.add(t_s, recorded)
+            rerun_changes.add(t_s, produced)
         if not diffs:
             continue
         divergent += 1
@@ -254,7 +273,8 @@ def rerun_recording(path: str | Path, mission: str | None = None, overrides: Seq
     return RerunReport(str(rec.path), mission_file, sets, len(trees), divergent, first, recorded_result,
                        m.MissionStatus.State.Name(executive.state), executive.reason, span_s,
                        time.perf_counter() - started, missing,
-                       decision_changes(recorded_changes.events, rerun_changes.events) if first else [])
+                       decision_changes(recorded_changes.events, rerun_changes.events)
+                       if rerun_changes is not None else [])
 
 
 def format_report(report: RerunReport) -> str:

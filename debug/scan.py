@@ -1,10 +1,12 @@
 """One selective pass over a recording: every topic counted, only the wanted topics kept.
 
 Camera frames are the bulk of a recording; the decision tools count them and never decode them, which
-keeps a 10-minute recording's inspection well under the time of reading its frames. The MCAP data
-section is walked here with struct offsets on a memory map (the mcap package's StreamReader parses
-every field of every record in Python, about four times slower on camera-heavy files). A record cut
-off by a crash ends the walk: the file reads up to its last complete record, finished or not.
+keeps a 10-minute recording's inspection well under the time of reading its frames. A zstd chunk is
+decompressed only as far as its records are needed: the frame that closes a live recording's chunk is
+counted from its header, and the rest of it is not decompressed. The MCAP data section is walked
+here with struct offsets on a memory map (the mcap package's StreamReader parses every field of every
+record in Python, about four times slower on camera-heavy files). A record cut off by a crash ends
+the walk: the file reads up to its last complete record, finished or not.
 """
 
 from __future__ import annotations
@@ -115,36 +117,14 @@ class _Walker:
         self.schema_names: dict[int, str] = {}
         self.channels: dict[int, tuple[str, str, TopicCount, bool]] = {}
         self.first = True
+        self.skipping = False  # some channel's messages are not kept: chunks are decompressed as needed
         self._zstd = zstandard.ZstdDecompressor()
 
     def walk(self, buf, start: int, end: int, top: bool) -> None:
         out = self.out
-        channels = self.channels
         for op, a, b in _records(buf, start, end):
             if op == OP_MESSAGE:
-                channel_id, seq, log_ns, pub_ns = _MSG.unpack_from(buf, a)
-                entry = channels.get(channel_id)
-                if entry is None:
-                    continue
-                topic, encoding, counted, kept = entry
-                if counted.count == 0:
-                    counted.first_ns = log_ns
-                counted.count += 1
-                counted.last_ns = log_ns
-                counted.bytes += b - a - _MSG.size
-                if self.first:
-                    out.start_ns = out.end_ns = log_ns
-                    self.first = False
-                else:
-                    if log_ns < out.start_ns:
-                        out.start_ns = log_ns
-                    if log_ns > out.end_ns:
-                        out.end_ns = log_ns
-                    if self.until_ns is not None and log_ns > out.start_ns + self.until_ns:
-                        raise _StopWalk
-                if kept:
-                    out.messages.append(RecordedMessage(topic, bytes(buf[a + _MSG.size:b]), log_ns, pub_ns, seq,
-                                                        encoding, counted.schema_name))
+                self._message(buf, a, b)
             elif op == OP_CHUNK and top:
                 self._chunk(buf, a, b)
             elif op == OP_CHANNEL:
@@ -158,12 +138,45 @@ class _Walker:
             elif op in (OP_DATA_END, OP_FOOTER) and top:
                 return
 
+    def _message(self, buf, a: int, b: int) -> None:
+        """Count a message record (body buf[a:b]); keep a copy of its data when its topic is kept.
+
+        Only the message header (the first _MSG.size bytes) is read unless the topic is kept.
+        """
+        out = self.out
+        channel_id, seq, log_ns, pub_ns = _MSG.unpack_from(buf, a)
+        entry = self.channels.get(channel_id)
+        if entry is None:
+            return
+        topic, encoding, counted, kept = entry
+        if counted.count == 0:
+            counted.first_ns = log_ns
+        counted.count += 1
+        counted.last_ns = log_ns
+        counted.bytes += b - a - _MSG.size
+        if self.first:
+            out.start_ns = out.end_ns = log_ns
+            self.first = False
+        else:
+            if log_ns < out.start_ns:
+                out.start_ns = log_ns
+            if log_ns > out.end_ns:
+                out.end_ns = log_ns
+            if self.until_ns is not None and log_ns > out.start_ns + self.until_ns:
+                raise _StopWalk
+        if kept:
+            out.messages.append(RecordedMessage(topic, bytes(buf[a + _MSG.size:b]), log_ns, pub_ns, seq,
+                                                encoding, counted.schema_name))
+
     def _chunk(self, buf, a: int, b: int) -> None:
         _, _, size, _ = _CHUNK.unpack_from(buf, a)
         compression, pos = _string(buf, a + _CHUNK.size)
         (length,) = _U64.unpack_from(buf, pos)
         data = buf[pos + 8:pos + 8 + length]
         if pos + 8 + length > b:
+            return
+        if compression == "zstd" and self.skipping:
+            self._zstd_chunk(data, size)
             return
         if compression == "zstd":
             try:
@@ -180,6 +193,43 @@ class _Walker:
             raise RecordingError(f"{self.out.path}: chunk compression '{compression}' is not supported")
         self.walk(records, 0, len(records), top=False)
 
+    def _zstd_chunk(self, data, size: int) -> None:
+        """Walk a zstd chunk decompressing only as far as its records are needed.
+
+        A live recording's chunk closes after the message that filled it, mostly a camera frame: when
+        the chunk's last record is a message of a topic not kept, its header is counted and the rest
+        of it is never decompressed (the bulk of a camera-heavy file). Any other record is walked
+        exactly as in a fully decompressed chunk.
+        """
+        stream = _Inflater(self._zstd, data)
+        buf = stream.out  # grows in place
+        channels = self.channels
+        head = _HEAD.size + _MSG.size  # a record's header and, for a message, its own header
+        pos = 0
+        while pos + _HEAD.size <= size:
+            if len(buf) < pos + head:
+                stream.upto(min(pos + head, size))
+                if len(buf) < pos + _HEAD.size:
+                    return  # a damaged chunk: its remaining messages are lost, the rest still reads
+            op, length = _HEAD.unpack_from(buf, pos)
+            end = pos + _HEAD.size + length
+            if end > size:
+                return
+            if op == OP_MESSAGE and end == size and length >= _MSG.size and len(buf) >= pos + head:
+                entry = channels.get(_U16.unpack_from(buf, pos + _HEAD.size)[0])
+                if entry is None or not entry[3]:
+                    self._message(buf, pos + _HEAD.size, end)
+                    return
+            if len(buf) < end:
+                stream.upto(min(end + head, size))  # this record and the next one's headers
+                if len(buf) < end:
+                    return
+            if op == OP_MESSAGE:
+                self._message(buf, pos + _HEAD.size, end)
+            else:
+                self.walk(buf, pos, end, top=False)
+            pos = end
+
     def _channel(self, buf, a: int) -> None:
         channel_id, schema_id = struct.unpack_from("<HH", buf, a)
         if channel_id in self.channels:
@@ -189,6 +239,30 @@ class _Walker:
         counted = self.out.topics.setdefault(topic, TopicCount(topic, self.schema_names.get(schema_id, ""), encoding))
         kept = any(fnmatch.fnmatchcase(topic, p) for p in self.patterns)
         self.channels[channel_id] = (topic, encoding, counted, kept)
+        self.skipping = self.skipping or not kept
+
+
+class _Inflater:
+    """A zstd chunk decompressed on demand: ``upto(n)`` decompresses until n bytes are out (or the end).
+
+    zstd decodes whole blocks (up to 128 KiB), so asking for a record header costs at most one block.
+    """
+
+    def __init__(self, zstd: zstandard.ZstdDecompressor, data) -> None:
+        self._reader = zstd.stream_reader(data, read_across_frames=False)
+        self._done = False
+        self.out = bytearray()
+
+    def upto(self, n: int) -> None:
+        while len(self.out) < n and not self._done:
+            try:
+                piece = self._reader.read(n - len(self.out))
+            except zstandard.ZstdError:
+                piece = b""  # damaged: what came out so far is all there is
+            if piece:
+                self.out += piece
+            else:
+                self._done = True
 
 
 def scan(path: str | Path, keep: Iterable[str] = (), until_s: float | None = None) -> ScannedRecording:

@@ -67,6 +67,14 @@ class Executive:
         self._ids = {id(b): i + 1 for i, b in enumerate(self.nodes)}
         self._parents = {id(b): (self._ids[id(b.parent)] if b.parent is not None and id(b.parent) in self._ids
                                  else 0) for b in self.nodes}
+        self._leaves = [b for b in self.nodes if not b.children]  # the tree's shape is fixed once built
+        # Every snapshot starts as a copy of the nodes' fixed fields (one C-level copy instead of one
+        # message built per node per tick); a tick fills in status, feedback and any renamed node.
+        self._nodes_template = m.TreeSnapshot()
+        for b in self.nodes:
+            self._nodes_template.nodes.add(id=self._ids[id(b)], parent_id=self._parents[id(b)], name=b.name,
+                                           kind=getattr(b, "sk8o_kind", type(b).__name__))
+        self._node_names = [b.name for b in self.nodes]
         self.tick_count = 0
         self.state = S.RUNNING if autostart else S.IDLE
         self.reason = "started" if autostart else "waiting for start"
@@ -168,7 +176,7 @@ class Executive:
                 if self.root.status == Status.SUCCESS:
                     self.state, self.reason = S.SUCCEEDED, "mission tree succeeded"
                 elif self.root.status == Status.FAILURE:
-                    self.state, self.reason = S.FAILED, _failure_reason(self.root)
+                    self.state, self.reason = S.FAILED, _failure_reason(self._leaves)
         if self.state != S.RUNNING:  # paused, finished or idle: the motors get zero
             ctx.out.speed_mps = ctx.out.yaw_rate_rps = 0.0
             ctx.out.command_source = "executive:" + S.State.Name(self.state).lower()
@@ -185,13 +193,16 @@ class Executive:
         return TickResult(self.tick_count, command, snap, status, changed, ctx.out, replies)
 
     def _snapshot(self, snapshot: InputSnapshot, command: m.VelocityCommand) -> m.TreeSnapshot:
-        snap = m.TreeSnapshot(tick=self.tick_count, mission=self.mission.name,
-                              root_status=self.root.status.name)
+        snap = m.TreeSnapshot()
+        snap.CopyFrom(self._nodes_template)
+        snap.tick, snap.mission, snap.root_status = self.tick_count, self.mission.name, self.root.status.name
         snap.timestamp.FromNanoseconds(snapshot.now_ns)
-        for b in self.nodes:
-            snap.nodes.add(id=self._ids[id(b)], parent_id=self._parents[id(b)], name=b.name,
-                           kind=getattr(b, "sk8o_kind", type(b).__name__), status=b.status.name,
-                           feedback=b.feedback_message or "")
+        for node, b, name in zip(snap.nodes, self.nodes, self._node_names, strict=True):
+            node.status = b.status._name_  # the member's name (what .name returns, without the descriptor)
+            if b.feedback_message:
+                node.feedback = b.feedback_message
+            if b.name is not name:
+                node.name = b.name
         for k, v in sorted(self.ctx.blackboard.take_changes().items()):
             snap.blackboard_changes.add(key=k, value=v)
         snap.inputs.extend(snapshot.refs())
@@ -202,7 +213,7 @@ class Executive:
         st = m.MissionStatus(mission=self.mission.name, state=self.state, reason=self.reason,
                              tick=self.tick_count, replans=self.ctx.counters["replans"])
         st.timestamp.FromNanoseconds(snapshot.now_ns)
-        st.active_skill = _active_skill(self.root) if self.state == S.RUNNING else ""
+        st.active_skill = _active_skill(self._leaves) if self.state == S.RUNNING else ""
         if self.last_reply is not None:
             self.last_reply.fill(st)
         goal = self.ctx.goal()
@@ -218,18 +229,14 @@ class Executive:
         return self.state in _TERMINAL
 
 
-def _leaves(root: py_trees.behaviour.Behaviour):
-    return [b for b in root.iterate() if not b.children]
-
-
-def _active_skill(root) -> str:
-    running = [b.name for b in _leaves(root) if b.status == Status.RUNNING]
+def _active_skill(leaves: list[py_trees.behaviour.Behaviour]) -> str:
+    running = [b.name for b in leaves if b.status == Status.RUNNING]
     return ", ".join(running)
 
 
-def _failure_reason(root) -> str:
+def _failure_reason(leaves: list[py_trees.behaviour.Behaviour]) -> str:
     """The first failed leaf's own words: why the mission failed."""
-    for b in _leaves(root):
+    for b in leaves:
         if b.status == Status.FAILURE:
             text = b.feedback_message or "failed"
             return f"{b.name}: {text}"

@@ -40,6 +40,7 @@ from perception.pipeline import PerceptionPipeline
 from robot.arbiter import Arbiter
 from sim.node import SimCore, Truth, robot_state_msg, truth_to_msg
 from sim.world import load_world
+from skills.planning.kernels import implementation as planner_searches
 from skills.safety_rules import AUDITED_TOPICS, SafetyAuditor
 
 PERIOD_S = 1.0 / 15.0
@@ -188,7 +189,8 @@ class ScenarioRunner:
                 "mission": str(Path(config.mission).resolve()), "overrides": json.dumps(list(config.overrides)),
                 "control_period_s": repr(PERIOD_S),
                 "world": self.world.name, "seed": str(config.seed), "pose_source": config.pose_source,
-                "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot})
+                "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot,
+                "planner_searches": planner_searches()})
         for node in self.nodes.values():
             node.send_to_bus = config.publish
             if self.writer is not None:

@@ -45,7 +45,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                            help="publish map/grid every S seconds (default 1.5)")
         elif name in ("camera", "arbiter"):
             k.add_argument("--config", type=Path, default=None, metavar="ROBOT_YAML",
-                           required=name == "camera",
                            help="robot config YAML: its camera section (camera) or its limits and arbiter "
                            "section (arbiter), and its bus section unless bus options are given here")
         elif name == "slam":
@@ -154,7 +153,11 @@ def _run_camera(args: argparse.Namespace) -> int:
     from robot.realsense import RealSenseError, RealSenseNode
 
     config = _robot_config(args)
-    if config is None or config.camera is None:
+    if config is None:
+        print("sk8o node camera: needs --config ROBOT_YAML (its camera section says which D455 and how)",
+              file=sys.stderr)
+        return 2
+    if config.camera is None:
         print(f"sk8o node camera: {args.config}: no camera section; the D455 needs one", file=sys.stderr)
         return 2
     try:

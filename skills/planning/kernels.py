@@ -35,9 +35,10 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
@@ -515,7 +516,17 @@ class Kernels:
 PLAIN = Kernels(_bfs_kernel, _octile_kernel, _levels_kernel, _astar_kernel, _walk_kernel)
 
 
-@lru_cache(maxsize=1)
+_COMPILE_LOCK = threading.Lock()
+_BUILT: list[Kernels | None] = []  # the one build of this process (empty until then)
+
+
+def _compiled() -> Kernels | None:
+    with _COMPILE_LOCK:  # one build per process: a warm-up thread and a first plan never both compile
+        if not _BUILT:
+            _BUILT.append(_build())
+        return _BUILT[0]
+
+
 def compiled() -> Kernels | None:
     """The kernels compiled by numba (cached on disk next to this file), or None without numba.
 
@@ -523,6 +534,10 @@ def compiled() -> Kernels | None:
     compiles on its first call: a few seconds once per install, then a fraction of a second per
     process to load from the cache.
     """
+    return _compiled()
+
+
+def _build() -> Kernels | None:
     try:
         from numba import njit
     except Exception:  # not installed, or an install that does not import against this numpy
@@ -532,9 +547,41 @@ def compiled() -> Kernels | None:
                    jit(_walk_kernel))
 
 
-def available() -> bool:
-    """True when the search module uses the compiled kernels: numba installed and not turned off."""
+_CHOSEN: list[bool] = []  # set by `searches` for a rerun: the recorded run's implementation
+
+
+def available(exact_either_way: bool = False) -> bool:
+    """True when the search module uses the compiled kernels: numba installed and not turned off.
+
+    ``exact_either_way``: the caller's result is the same with both implementations (BFS): inside
+    :func:`searches` (a rerun) it runs scipy's then, which needs no numba loaded.
+    """
+    if _CHOSEN and (exact_either_way or not _CHOSEN[-1]):
+        return False
     return os.environ.get("SK8O_PLANNING_KERNELS", "1") != "0" and compiled() is not None
+
+
+def implementation() -> str:
+    """Which grid searches this process runs: "numba" (compiled kernels) or "scipy" (the fallback).
+
+    Recordings note it: A* gives the same cost either way but may break equal-cost ties differently,
+    so a rerun uses the recorded run's.
+    """
+    return "numba" if available() else "scipy"
+
+
+@contextmanager
+def searches(name: str) -> Iterator[None]:
+    """Within the block, run the grid searches a recording names ("numba" or "scipy").
+
+    Only A* needs it (BFS gives the same path either way and runs scipy's here, with no numba to
+    load). "numba" where numba is missing runs scipy's (a rerun may then see an A* tie differ).
+    """
+    _CHOSEN.append(name == "numba")
+    try:
+        yield
+    finally:
+        _CHOSEN.pop()
 
 
 def _kernels() -> Kernels:

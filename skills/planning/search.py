@@ -146,7 +146,7 @@ def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
     pass found the route. Runs the compiled kernel when numba is installed, else
     :func:`plan_bfs_reference`; both return the same path.
     """
-    if not kernels.available():
+    if not kernels.available(exact_either_way=True):
         return plan_bfs_reference(blocked, known_free, start_rc, goal_rc, allow_unknown=allow_unknown,
                                   avoid=avoid, relaxed=relaxed)
     start_rc = (int(start_rc[0]), int(start_rc[1]))

@@ -243,3 +243,14 @@ def test_a_cost_of_many_levels_falls_back_to_astar_with_the_same_cost():
         old = plan_astar_reference(blocked, None, (0, 0), (47, 47), cell_cost=cost)
         assert new.ok and old.ok
         assert path_cost(new.cells, cost) == pytest.approx(path_cost(old.cells, cost), rel=1e-12)
+
+
+def test_a_rerun_can_ask_for_the_searches_its_recording_was_made_with():
+    from skills.planning import kernels
+
+    outside = kernels.implementation()
+    with kernels.searches("scipy"):
+        assert kernels.implementation() == "scipy" and not kernels.available()
+        with kernels.searches("numba"):
+            assert kernels.implementation() == outside  # numba where it is installed, else scipy
+    assert kernels.implementation() == outside

@@ -56,3 +56,47 @@ def test_a_recording_with_lz4_chunks_scans_like_the_mcap_reader(tmp_path):
         writer.finish()
     rec = scan(path, ["log"])
     assert [r.data for r in rec.messages] == [b'{"i": %d}' % i for i in range(50)]
+
+
+def _frames_closing_chunks(path, frames=12, frame_bytes=300_000):
+    """A recording like a live one: small messages, then a camera frame that fills and closes the chunk."""
+    import random
+
+    from common.recording import McapRecordingWriter
+
+    rng = random.Random(7)
+    with McapRecordingWriter(path, metadata={"mission": "m.yaml"}) as w:
+        for i in range(frames):
+            t = (i + 1) * 66_000_000
+            w.write("slam/tracking", b"\x08\x01" + bytes([i]), t, t, i + 1)
+            w.write("executive/tree", b"\x10" + bytes([i + 1]), t + 1, t + 1, i + 1)
+            w.write("camera/rgbd", rng.randbytes(frame_bytes // 2) + bytes(frame_bytes // 2), t + 2, t + 2, i + 1)
+    return path
+
+
+def test_frames_closing_chunks_are_counted_without_decompressing_them(tmp_path, monkeypatch):
+    """The frame that ends a chunk is counted from its header; what is kept and counted is unchanged."""
+    import debug.scan as scan_module
+
+    path = _frames_closing_chunks(tmp_path / "frames.mcap")
+    inflaters = []
+    real_init = scan_module._Inflater.__init__
+
+    def recording_init(self, zstd, data):
+        real_init(self, zstd, data)
+        inflaters.append(self)
+
+    monkeypatch.setattr(scan_module._Inflater, "__init__", recording_init)
+    rec = scan(path, ["slam/*", "executive/*"])
+    expected = list(read_messages(path, ["slam/*", "executive/*"]))
+    assert as_tuples(rec.messages) == as_tuples(expected)
+    everything = list(read_messages(path))
+    assert rec.topics["camera/rgbd"].count == 12
+    assert rec.topics["camera/rgbd"].bytes == sum(len(r.data) for r in everything if r.topic == "camera/rgbd")
+    assert (rec.start_ns, rec.end_ns) == (everything[0].log_time_ns, everything[-1].log_time_ns)
+    assert inflaters, "the zstd chunks were read on demand"
+    decompressed = sum(len(i.out) for i in inflaters)
+    assert decompressed < 0.5 * 12 * 300_000  # most of every frame was never decompressed
+    # Keeping the frames too reads every byte, as the full decompression does.
+    full = scan(path, ["*"])
+    assert as_tuples(full.messages) == as_tuples(everything)
