@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import numpy as np
 from py_trees.common import Status
 
 from skills import keys
 from skills.base import Skill
+from skills.control.path import Polyline
 from skills.params import ALLOW_UNKNOWN, COSTMAP_PARAMS, PLANNER, goal_param
-from skills.planning.route import distance_to_path
+from skills.planning.route import as_polyline, distance_to_path
 from skills.planning_step import path_blocked, plan_once
 from skills.spec import Param, behaviour_for, register_skill
 
@@ -44,6 +46,13 @@ class Replan(Skill):
     current; FAILURE when no path exists (reason from the planner). Halted: nothing to undo.
     """
 
+    def _polyline(self, path: np.ndarray) -> Polyline:
+        """The adopted path's Polyline, built once per path (the stray check asks every tick)."""
+        cached = getattr(self, "_route", None)
+        if cached is None or cached[0] is not path:
+            cached = self._route = (path, as_polyline(path))
+        return cached[1]
+
     def initialise(self) -> None:
         self._last_ns = self.ctx.now_ns
         self._last_grid_seq = self.ctx.inputs.grid.seq if self.ctx.inputs.grid is not None else None
@@ -62,7 +71,7 @@ class Replan(Skill):
             trigger = "goal_changed"
         elif grid is not None and grid.seq != self._last_grid_seq and path_blocked(ctx, grid, path, self.params, pose):
             trigger = "blocked"
-        elif pose is not None and distance_to_path(pose, path) > self.params["stray_distance_m"]:
+        elif pose is not None and distance_to_path(pose, self._polyline(path)) > self.params["stray_distance_m"]:
             trigger = "strayed"
         elif ctx.now_ns - self._last_ns >= self.params["period_s"] * 1e9:
             trigger = "period"

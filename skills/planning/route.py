@@ -20,12 +20,17 @@ def sample_path(path_xy: np.ndarray, step_m: float) -> np.ndarray:
     return np.vstack([line.points_at(np.arange(0.0, line.length_m, step_m)), line.end[None, :]])
 
 
-def distance_to_path(xy: tuple[float, ...], path_xy: np.ndarray) -> float:
+def as_polyline(path: np.ndarray | Polyline) -> Polyline:
+    """``path`` as a Polyline (a skill asking every tick keeps the Polyline of its adopted path)."""
+    return path if isinstance(path, Polyline) else Polyline(np.asarray(path, dtype=float).reshape(-1, 2))
+
+
+def distance_to_path(xy: tuple[float, ...], path: np.ndarray | Polyline) -> float:
     """Shortest distance from a point (a pose's x, y) to the polyline."""
-    return abs(Polyline(np.asarray(path_xy, dtype=float).reshape(-1, 2)).project(np.asarray(xy[:2])).cross_track_m)
+    return abs(as_polyline(path).project(np.asarray(xy[:2])).cross_track_m)
 
 
-def remaining_length_m(xy: tuple[float, ...], path_xy: np.ndarray) -> float:
+def remaining_length_m(xy: tuple[float, ...], path: np.ndarray | Polyline) -> float:
     """Arc length from the path point nearest to ``xy`` to the path's end."""
-    line = Polyline(np.asarray(path_xy, dtype=float).reshape(-1, 2))
+    line = as_polyline(path)
     return line.length_m - line.project(np.asarray(xy[:2])).s_m
