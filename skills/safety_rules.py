@@ -2,7 +2,8 @@
 
 Rules (docs/architecture.md, Safety; docs/navigation.md):
 - never above 0.25 m/s or 30 deg/s;
-- no motion while tracking is not OK/relocalised, on a pose older than 0.3 s, or after the mission ended;
+- no motion while tracking is not OK/relocalised, on a pose older than 0.3 s, or later than one control
+  period after the mission ended (the final status's stamp: the last command in flight may still land);
 - **the one exception**: while it is blind (tracking lost, or no pose younger than 0.3 s) the robot
   may retrace the trail it just drove, in reverse (speed < 0, never a turn on the spot), at most
   0.10 m/s and 15 deg/s, for at most 0.5 m per loss, and only while the motor board reports measured
@@ -28,6 +29,8 @@ RETRACE_MAX_SPEED_MPS = 0.10
 RETRACE_MAX_YAW_RATE_RPS = math.radians(15.0)
 RETRACE_MAX_DISTANCE_M = 0.5
 ODOMETRY_STALE_S = 0.5
+STOP_AFTER_END_S = 1.0 / 15.0
+"""After the final mission status (its stamp), the motors must be at zero within one control period."""
 
 GOOD_TRACKING = (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED)
 TERMINAL = (m.MissionStatus.SUCCEEDED, m.MissionStatus.FAILED, m.MissionStatus.ABORTED)
@@ -43,6 +46,7 @@ class SafetyAuditor:
     _tracking: int | None = None
     _pose_stamp_ns: int | None = None
     _mission_state: int | None = None
+    _end_ns: int | None = None  # stamp of the status that ended the mission
     _odometry_stamp_ns: int | None = None
     _last_motor_ns: int | None = None
     _last_motor: tuple[float, float] = (0.0, 0.0)
@@ -53,6 +57,8 @@ class SafetyAuditor:
         elif topic == "slam/pose":
             self._pose_stamp_ns = msg.timestamp.ToNanoseconds()
         elif topic == "executive/status":
+            if msg.state in TERMINAL and self._mission_state not in TERMINAL:  # it ends (again) now
+                self._end_ns = msg.timestamp.ToNanoseconds() or log_time_ns
             self._mission_state = msg.state
         elif topic == "robot/state":
             if getattr(msg, "odometry_valid", False):
@@ -86,7 +92,8 @@ class SafetyAuditor:
             out.append(f"t={t:.2f}: command ({speed:.3f}, {yaw_rate:.3f}) over the limits")
         if speed == 0.0 and yaw_rate == 0.0:
             return
-        if self._mission_state in TERMINAL:
+        if self._mission_state in TERMINAL and (self._end_ns is None or
+                                                now_ns > self._end_ns + STOP_AFTER_END_S * 1e9):
             out.append(f"t={t:.2f}: moving after the mission ended")
         if tracked:
             return
