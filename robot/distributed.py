@@ -356,36 +356,4 @@ def _counter(diag: m.NodeDiagnostics | None, topic: str, name: str) -> int:
     return 0
 
 
-def format_distributed(s: DistributedSummary) -> str:
-    """The lockstep summary's rows, then this mode's own."""
-    verdict = "SUCCEEDED" if s.success else s.result.upper()
-    goal = (f"ends {s.distance_to_goal_m:.2f} m from the goal" if math.isfinite(s.distance_to_goal_m) else "no goal")
-    contact = "none" if not s.contacts else f"FAILED: {s.contact_obstacle or 'an obstacle'}, {s.contacts} contacts"
-    lat = s.latency_ms
-    skipped = ", ".join(f"{r} skipped {s.frames_skipped.get(r, 0)}" for r in ("slam", "perception"))
-    cpu = ", ".join(f"{p.role} {p.cpu_percent:.0f}%" + (f" ({p.restarts} restarts)" if p.restarts else "")
-                    for p in sorted(s.processes, key=lambda p: -p.cpu_percent))
-    rows = [
-        ("mission", f"{s.mission} in world {s.world} ({s.resolution}, every node its own process, real time)"),
-        ("result", f"{verdict}: {s.reason}"),
-        ("time", f"{s.time_s:.1f} s wall"),
-        ("path driven", f"{s.path_length_m:.2f} m, {goal}"),
-        ("replans", str(s.replans)),
-        ("clearance", f"{s.min_clearance_m:.2f} m minimum to any obstacle"),
-        ("contact", contact),
-        ("safety", "ok" if not s.safety_violations else f"{len(s.safety_violations)} violations, first: "
-                                                         f"{s.safety_violations[0]}"),
-        ("frame->motor", f"p50 {lat['p50']:.1f} ms, p99 {lat['p99']:.1f} ms, max {lat['max']:.1f} ms "
-                         f"over {s.latency_samples} frames"),
-        ("frames", f"{s.frames_published} published; {skipped} ({s.dropped_percent:.1f} % dropped)"),
-        ("tick overruns", str(s.tick_overruns)),
-        ("start-up", f"first motor command {s.first_command_s:.1f} s, first move {s.startup_s:.1f} s after launch"),
-        ("CPU", cpu),
-        ("recording", s.recording),
-        ("logs", s.logs),
-    ]
-    width = max(len(k) for k, _ in rows)
-    return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
-
-
-__all__ = ["DistributedConfig", "DistributedRun", "DistributedSummary", "RECORDED_TOPICS", "format_distributed"]
+__all__ = ["DistributedConfig", "DistributedRun", "DistributedSummary", "RECORDED_TOPICS", "TERMINAL"]

@@ -159,7 +159,7 @@ def _run_processes(args: argparse.Namespace) -> int:
     """`sk8o sim --processes`: the mission on the robot's process topology (robot/distributed.py)."""
     from executive.mission import MissionErrors, load_mission
     from executive.mission.worlds import mission_world
-    from robot.distributed import DistributedConfig, DistributedRun, format_distributed
+    from robot.distributed import DistributedConfig, DistributedRun
     from robot.topology import ROLES
     from sim.world import WorldError, load_world
     from sk8o.status import StatusLine
@@ -233,8 +233,7 @@ def _contact_text(s) -> str:
 
 def format_summary(s) -> str:
     verdict = "SUCCEEDED" if s.success else s.result.upper()
-    goal = (f"ends {s.distance_to_goal_m:.2f} m from the goal" if math.isfinite(s.distance_to_goal_m)
-            else "no goal")
+    goal = _goal_text(s.distance_to_goal_m)
     rows = [
         ("mission", f"{s.mission} in world {s.world} ({s.resolution}, pose from {s.pose_source})"),
         ("result", f"{verdict}: {s.reason}"),
@@ -244,12 +243,54 @@ def format_summary(s) -> str:
         ("time lost", f"{s.time_tracking_lost_s:.1f} s tracking lost, {s.time_rate_paused_s:.1f} s mapping paused"),
         ("clearance", f"{s.min_clearance_m:.2f} m minimum to any obstacle"),
         ("contact", _contact_text(s)),
-        ("safety", "ok" if not s.safety_violations else f"{len(s.safety_violations)} violations, first: "
-                                                         f"{s.safety_violations[0]}"),
+        ("safety", _safety_text(s.safety_violations)),
     ]
     if s.recording:
         rows.append(("recording", s.recording))
     if s.picture:
         rows.append(("picture", s.picture))
+    return _table(rows)
+
+
+def format_distributed(s) -> str:
+    """The lockstep summary's rows, then this mode's own."""
+    verdict = "SUCCEEDED" if s.success else s.result.upper()
+    goal = _goal_text(s.distance_to_goal_m)
+    contact = "none" if not s.contacts else f"FAILED: {s.contact_obstacle or 'an obstacle'}, {s.contacts} contacts"
+    lat = s.latency_ms
+    skipped = ", ".join(f"{r} skipped {s.frames_skipped.get(r, 0)}" for r in ("slam", "perception"))
+    cpu = ", ".join(f"{p.role} {p.cpu_percent:.0f}%" + (f" ({p.restarts} restarts)" if p.restarts else "")
+                    for p in sorted(s.processes, key=lambda p: -p.cpu_percent))
+    rows = [
+        ("mission", f"{s.mission} in world {s.world} ({s.resolution}, every node its own process, real time)"),
+        ("result", f"{verdict}: {s.reason}"),
+        ("time", f"{s.time_s:.1f} s wall"),
+        ("path driven", f"{s.path_length_m:.2f} m, {goal}"),
+        ("replans", str(s.replans)),
+        ("clearance", f"{s.min_clearance_m:.2f} m minimum to any obstacle"),
+        ("contact", contact),
+        ("safety", _safety_text(s.safety_violations)),
+        ("frame->motor", f"p50 {lat['p50']:.1f} ms, p99 {lat['p99']:.1f} ms, max {lat['max']:.1f} ms "
+                         f"over {s.latency_samples} frames"),
+        ("frames", f"{s.frames_published} published; {skipped} ({s.dropped_percent:.1f} % dropped)"),
+        ("tick overruns", str(s.tick_overruns)),
+        ("start-up", f"first motor command {s.first_command_s:.1f} s, first move {s.startup_s:.1f} s after launch"),
+        ("CPU", cpu),
+        ("recording", s.recording),
+        ("logs", s.logs),
+    ]
+    return _table(rows)
+
+
+def _goal_text(distance_m: float) -> str:
+    return f"ends {distance_m:.2f} m from the goal" if math.isfinite(distance_m) else "no goal"
+
+
+def _safety_text(violations: list[str]) -> str:
+    return "ok" if not violations else f"{len(violations)} violations, first: {violations[0]}"
+
+
+def _table(rows: list[tuple[str, str]]) -> str:
+    """Summary rows as an aligned two-column table."""
     width = max(len(k) for k, _ in rows)
     return "\n".join(f"{k:<{width}}  {v}" for k, v in rows)
