@@ -68,13 +68,18 @@ class Executive:
         self._parents = {id(b): (self._ids[id(b.parent)] if b.parent is not None and id(b.parent) in self._ids
                                  else 0) for b in self.nodes}
         self._leaves = [b for b in self.nodes if not b.children]  # the tree's shape is fixed once built
-        # Every snapshot starts as a copy of the nodes' fixed fields (one C-level copy instead of one
-        # message built per node per tick); a tick fills in status, feedback and any renamed node.
+        # The nodes' fixed fields (id, parent, name, kind), set once instead of one message built per
+        # node per tick.
         self._nodes_template = m.TreeSnapshot()
         for b in self.nodes:
             self._nodes_template.nodes.add(id=self._ids[id(b)], parent_id=self._parents[id(b)], name=b.name,
                                            kind=getattr(b, "sk8o_kind", type(b).__name__))
-        self._node_names = [b.name for b in self.nodes]
+        # The nodes as the last snapshot showed them: a tick rewrites only the nodes whose status,
+        # feedback or name changed, then every snapshot starts as one C-level copy of them.
+        self._nodes_state = m.TreeSnapshot()
+        self._nodes_state.CopyFrom(self._nodes_template)
+        self._node_shown: list[tuple[str, str, str]] = [("", "", b.name) for b in self.nodes]  # the template's
+        self._node_msgs = list(self._nodes_state.nodes)
         self.tick_count = 0
         self.state = S.RUNNING if autostart else S.IDLE
         self.reason = "started" if autostart else "waiting for start"
@@ -193,16 +198,18 @@ class Executive:
         return TickResult(self.tick_count, command, snap, status, changed, ctx.out, replies)
 
     def _snapshot(self, snapshot: InputSnapshot, command: m.VelocityCommand) -> m.TreeSnapshot:
+        shown = self._node_shown
+        for i, b in enumerate(self.nodes):
+            # The member's name (what .name returns, without the descriptor); an unset feedback is "".
+            now = (b.status._name_, b.feedback_message or "", b.name)
+            if now != shown[i]:
+                shown[i] = now
+                node = self._node_msgs[i]
+                node.status, node.feedback, node.name = now
         snap = m.TreeSnapshot()
-        snap.CopyFrom(self._nodes_template)
+        snap.CopyFrom(self._nodes_state)
         snap.tick, snap.mission, snap.root_status = self.tick_count, self.mission.name, self.root.status.name
         snap.timestamp.FromNanoseconds(snapshot.now_ns)
-        for node, b, name in zip(snap.nodes, self.nodes, self._node_names, strict=True):
-            node.status = b.status._name_  # the member's name (what .name returns, without the descriptor)
-            if b.feedback_message:
-                node.feedback = b.feedback_message
-            if b.name is not name:
-                node.name = b.name
         for k, v in sorted(self.ctx.blackboard.take_changes().items()):
             snap.blackboard_changes.add(key=k, value=v)
         snap.inputs.extend(snapshot.refs())

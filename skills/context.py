@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -22,6 +20,10 @@ from skills.inputs import InputSnapshot
 
 if TYPE_CHECKING:  # skills.base imports this module
     from skills.base import Skill
+
+
+_JSON = json.JSONEncoder(sort_keys=True)
+"""What json.dumps(value, sort_keys=True) uses, made once: a blackboard write records its value's JSON."""
 
 
 def _jsonable(value: Any) -> Any:
@@ -90,14 +92,9 @@ class Blackboard:
         self.trace: set[tuple[str, str, str]] | None = None
         """When a set: every access a skill makes is added as (skill, "read" or "write", key)."""
 
-    @contextmanager
-    def ports(self, ports: Ports) -> Iterator[None]:
+    def ports(self, ports: Ports) -> "_PortsHeld":
         """Hold every access to `ports` until the block ends (skills.base.Skill wraps tick and stop)."""
-        self._ports.append(ports)
-        try:
-            yield
-        finally:
-            self._ports.pop()
+        return _PortsHeld(self._ports, ports)
 
     def _check(self, access: str, key: str) -> None:
         if not self._ports:
@@ -115,7 +112,7 @@ class Blackboard:
     def set(self, key: str, value: Any) -> None:
         self._check("write", key)
         self._data[key] = value
-        self._changes[key] = json.dumps(_jsonable(value), sort_keys=True)
+        self._changes[key] = _JSON.encode(_jsonable(value))
 
     def delete(self, key: str) -> None:
         self._check("write", key)
@@ -128,7 +125,22 @@ class Blackboard:
         return changes
 
     def as_json(self) -> dict[str, str]:
-        return {k: json.dumps(_jsonable(v), sort_keys=True) for k, v in sorted(self._data.items())}
+        return {k: _JSON.encode(_jsonable(v)) for k, v in sorted(self._data.items())}
+
+
+class _PortsHeld:
+    """`Blackboard.ports` as a plain context manager: entered around every skill's tick and stop."""
+
+    __slots__ = ("_stack", "_ports")
+
+    def __init__(self, stack: list[Ports], ports: Ports) -> None:
+        self._stack, self._ports = stack, ports
+
+    def __enter__(self) -> None:
+        self._stack.append(self._ports)
+
+    def __exit__(self, *exc: object) -> None:
+        self._stack.pop()
 
 
 @dataclass

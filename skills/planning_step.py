@@ -6,6 +6,7 @@ the algorithms, the planning window and the route geometry live in skills/planni
 
 from __future__ import annotations
 
+import functools
 from dataclasses import replace
 from typing import Any
 
@@ -28,12 +29,18 @@ _IGNORE_NEAR_ROBOT_M = 0.3
 
 def costmap_config(params: dict[str, Any]) -> CostmapConfig:
     """The costmap rules a skill's parameters ask for (skills.params.COSTMAP_PARAMS)."""
-    cells = params.get("inflation_cells")
-    return CostmapConfig(robot_radius_m=float(params.get("robot_radius_m", ROBOT_RADIUS_M)),
-                         clearance_m=float(params.get("clearance_m", CLEARANCE_M)),
-                         inflation_cells=None if cells is None else int(cells),
-                         infer_gap_m=float(params.get("infer_gap_m", 1.0)),
-                         shadow_reach_m=float(params.get("shadow_reach_m", 0.5)))
+    return _costmap_config(params.get("robot_radius_m", ROBOT_RADIUS_M), params.get("clearance_m", CLEARANCE_M),
+                           params.get("inflation_cells"), params.get("infer_gap_m", 1.0),
+                           params.get("shadow_reach_m", 0.5))
+
+
+@functools.lru_cache(maxsize=32)
+def _costmap_config(robot_radius_m: Any, clearance_m: Any, inflation_cells: Any, infer_gap_m: Any,
+                    shadow_reach_m: Any) -> CostmapConfig:
+    """One CostmapConfig per set of parameter values (asked for every tick; a frozen value, so shared)."""
+    return CostmapConfig(robot_radius_m=float(robot_radius_m), clearance_m=float(clearance_m),
+                         inflation_cells=None if inflation_cells is None else int(inflation_cells),
+                         infer_gap_m=float(infer_gap_m), shadow_reach_m=float(shadow_reach_m))
 
 
 def marked_obstacles(ctx: ExecutiveContext) -> np.ndarray:
@@ -42,17 +49,25 @@ def marked_obstacles(ctx: ExecutiveContext) -> np.ndarray:
 
 
 def costmap_for(ctx: ExecutiveContext, grid: GridView, params: dict[str, Any]) -> Costmap:
-    """The costmap of ``grid``, built once per grid message, rule set and set of marks.
+    """The costmap of ``grid``, built once per grid, rule set and set of marks.
 
+    A grid message whose cells are the ones of the previous grid (same geometry, same log-odds) keeps
+    that grid's costmaps: a costmap is a function of the cells, the rules and the marks alone.
     Kept in the context, not the module: two executives (a live one and a rerun) never share it.
     """
     config = costmap_config(params)
     marks = marked_obstacles(ctx)
     grid_key = (id(grid.log_odds), grid.seq)
-    if ctx.cache.get("costmap_grid") != grid_key:
-        ctx.cache["costmap_grid"] = grid_key
-        ctx.cache["costmaps"] = {}  # only the newest grid matters
-    costmaps: dict = ctx.cache["costmaps"]
+    cache = ctx.cache
+    if cache.get("costmap_grid") != grid_key:
+        cells = cache.get("costmap_cells")  # the previous grid's (geometry, log-odds), kept alive here
+        same_cells = (cells is not None and cells[0] == grid.geometry
+                      and np.array_equal(cells[1], grid.log_odds))
+        cache["costmap_grid"] = grid_key
+        cache["costmap_cells"] = (grid.geometry, grid.log_odds)
+        if not same_cells:
+            cache["costmaps"] = {}  # only the newest grid matters
+    costmaps: dict = cache["costmaps"]
     key = (config, marks.tobytes())
     if key not in costmaps:
         costmaps[key] = build_costmap(grid.log_odds, grid.geometry, config, marks)

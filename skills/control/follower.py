@@ -40,6 +40,12 @@ from skills.control.path import PathError, Polyline
 LAWS = ("thesis", "rpp")
 
 
+def _clip(value: float, low: float, high: float) -> float:
+    """numpy's clip of one float (the same comparisons, without a numpy call per control step)."""
+    value = value if value > low else low
+    return value if value < high else high
+
+
 class FollowerError(ValueError):
     """Follower parameters or inputs that cannot produce a command."""
 
@@ -161,7 +167,8 @@ class CarrotFollower:
             projection = path.project(here, self._s_m, self._s_m + p.progress_window_m)
         self._s_m = max(self._s_m, projection.s_m)
         remaining_m = max(path.length_m - self._s_m, 0.0)
-        to_end_m = float(np.linalg.norm(path.end - here))
+        end_dx, end_dy = float(path.end[0]) - x, float(path.end[1]) - y
+        to_end_m = math.sqrt(end_dx * end_dx + end_dy * end_dy)  # what np.linalg.norm works out, in floats
         near_end = remaining_m <= p.lookahead_m + p.goal_tolerance_m
         if self._done or (near_end and to_end_m <= p.goal_tolerance_m):
             self._done = True
@@ -247,7 +254,7 @@ class CarrotFollower:
 
     def _carrot(self, path: Polyline, here: np.ndarray, lookahead_m: float,
                 near_end: bool) -> np.ndarray:
-        if near_end and np.linalg.norm(path.end - here) <= lookahead_m:
+        if near_end and float(np.linalg.norm(path.end - here)) <= lookahead_m:
             return path.end.copy()
         found = path.exit_point(here, lookahead_m, self._s_m)
         if found is not None:
@@ -277,7 +284,7 @@ class CarrotFollower:
 
     def _turn_rate(self, heading_error: float) -> float:
         p = self.params
-        return float(np.clip(p.heading_gain_per_s * heading_error, -p.max_yaw_rate_rps, p.max_yaw_rate_rps))
+        return _clip(p.heading_gain_per_s * heading_error, -p.max_yaw_rate_rps, p.max_yaw_rate_rps)
 
     def _free_space_limit(self, free: FreeAhead | None) -> float:
         """Highest forward speed that still stops before the first cell not seen free."""
@@ -289,8 +296,7 @@ class CarrotFollower:
 
     def _thesis_law(self, heading_error: float) -> tuple[float, float]:
         p = self.params
-        yaw_rate = float(np.clip(p.heading_gain_per_s * heading_error,
-                                 -p.max_yaw_rate_rps, p.max_yaw_rate_rps))
+        yaw_rate = _clip(p.heading_gain_per_s * heading_error, -p.max_yaw_rate_rps, p.max_yaw_rate_rps)
         if abs(heading_error) >= p.heading_stop_rad:
             return 0.0, yaw_rate
         scale = max(0.0, math.cos(heading_error * (math.pi / 2.0) / p.heading_stop_rad))

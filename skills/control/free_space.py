@@ -11,6 +11,7 @@ distance; the follower stops before it and turns to look at it.
 from __future__ import annotations
 
 import functools
+import weakref
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -47,33 +48,83 @@ def _footprint_offsets(radius_m: float, cell_m: float) -> tuple[np.ndarray, np.n
     return dr[keep], dc[keep]
 
 
+@dataclass
+class _Lookups:
+    """What the rule needs of one costmap, per cell: worked out on its first use and kept with it."""
+
+    seen_free: np.ndarray  # flat: every cell of a footprint centred here lies in the grid and is seen free
+    occupied_distance_m: np.ndarray  # flat view of the costmap's distances
+    here: tuple[tuple[float, float], float] = ((np.nan, np.nan), np.inf)  # last robot point, its distance
+
+
+_LOOKUPS: "weakref.WeakKeyDictionary[Costmap, _Lookups]" = weakref.WeakKeyDictionary()
+
+
+def footprint_seen_free(costmap: "Costmap") -> np.ndarray:
+    """Per cell (rows x columns): every cell of a footprint centred there lies in the grid and is seen free.
+
+    A pure function of the costmap (which is never changed once built), computed on its first use and
+    kept with it: the follower asks about a few dozen footprint centres three times a tick, and one
+    read of this array answers each instead of one read per footprint cell. A new grid is a new
+    costmap, so a new array.
+    """
+    return _lookups(costmap).seen_free.reshape(costmap.geometry.shape)
+
+
+def _lookups(costmap: "Costmap") -> _Lookups:
+    found = _LOOKUPS.get(costmap)
+    if found is None:
+        g = costmap.geometry
+        dr, dc = _footprint_offsets(costmap.config.robot_radius_m, g.cell_size_m)
+        k = int(max(np.abs(dr).max(), np.abs(dc).max()))
+        padded = np.zeros((g.height + 2 * k, g.width + 2 * k), dtype=bool)  # beyond the grid: not seen
+        padded[k:k + g.height, k:k + g.width] = costmap.classes == FREE
+        seen_free = np.ones(g.shape, dtype=bool)
+        for a, b in zip(dr.tolist(), dc.tolist(), strict=True):
+            seen_free &= padded[k + a:k + a + g.height, k + b:k + b + g.width]
+        found = _LOOKUPS[costmap] = _Lookups(seen_free.ravel(), costmap.occupied_distance_m.ravel())
+    return found
+
+
+def _distance_here(costmap: "Costmap", lookups: _Lookups, robot_xy: tuple[float, float]) -> float:
+    """Distance from the robot's cell to the nearest occupied one (inf off the grid); the last one is kept."""
+    xy = (float(robot_xy[0]), float(robot_xy[1]))
+    if lookups.here[0] != xy:
+        g = costmap.geometry
+        here_rc = g.cell_of(xy[0], xy[1])
+        here_m = float(costmap.occupied_distance_m[here_rc]) if g.contains(*here_rc) else np.inf
+        lookups.here = (xy, here_m)
+    return lookups.here[1]
+
+
 def _footprint_ok(costmap: "Costmap", pts: np.ndarray, robot_xy: tuple[float, float]
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For each footprint centre in ``pts``: (allowed, inside the map, clear of occupied cells)."""
     g = costmap.geometry
     cfg = costmap.config
     cell = g.cell_size_m
+    lookups = _lookups(costmap)
     rows, cols = g.cell_of(pts[:, 0], pts[:, 1])
     inside = g.contains(rows, cols)
-    dr, dc = _footprint_offsets(cfg.robot_radius_m, cell)
-    fr = rows[:, None] + dr[None, :]
-    fc = cols[:, None] + dc[None, :]
-    in_grid = (fr >= 0) & (fr < g.height) & (fc >= 0) & (fc < g.width)
-    seen_free = np.zeros(fr.shape, dtype=bool)
-    seen_free[in_grid] = costmap.classes[fr[in_grid], fc[in_grid]] == FREE
-    # numpy's stubs type all(axis=...) as bool-or-array; over axis 1 of a 2-D array it is an array.
-    unseen_ok: np.ndarray = seen_free.all(axis=1)  # type: ignore[assignment]
+    flat = np.where(inside, rows * g.width + cols, 0)
+    unseen_ok = lookups.seen_free[flat] & inside
     standing = cfg.robot_radius_m + cfg.clearance_m
-    near_robot = np.flatnonzero(~unseen_ok & (np.hypot(pts[:, 0] - robot_xy[0], pts[:, 1] - robot_xy[1])
-                                              <= standing + cfg.robot_radius_m + cell))
-    if len(near_robot):  # cells under the robot's own footprint count as seen
-        cx, cy = g.centre_of(fr[near_robot], fc[near_robot])
-        under = np.hypot(cx - robot_xy[0], cy - robot_xy[1]) <= standing
-        unseen_ok[near_robot] = (seen_free[near_robot] | under).all(axis=1)
-    r, c = np.where(inside, rows, 0), np.where(inside, cols, 0)
-    near_m = costmap.occupied_distance_m[r, c]
-    here_rc = g.cell_of(robot_xy[0], robot_xy[1])
-    here_m = float(costmap.occupied_distance_m[here_rc]) if g.contains(*here_rc) else np.inf
+    unseen = (~unseen_ok).nonzero()[0]
+    if len(unseen):
+        near_robot = unseen[np.hypot(pts[unseen, 0] - robot_xy[0], pts[unseen, 1] - robot_xy[1])
+                            <= standing + cfg.robot_radius_m + cell]
+        if len(near_robot):  # cells under the robot's own footprint count as seen: each cell looked at
+            dr, dc = _footprint_offsets(cfg.robot_radius_m, cell)
+            fr = rows[near_robot, None] + dr[None, :]
+            fc = cols[near_robot, None] + dc[None, :]
+            in_grid = (fr >= 0) & (fr < g.height) & (fc >= 0) & (fc < g.width)
+            seen_free = np.zeros(fr.shape, dtype=bool)
+            seen_free[in_grid] = costmap.classes[fr[in_grid], fc[in_grid]] == FREE
+            cx, cy = g.centre_of(fr, fc)
+            under = np.hypot(cx - robot_xy[0], cy - robot_xy[1]) <= standing
+            unseen_ok[near_robot] = (seen_free | under).all(axis=1)
+    near_m = lookups.occupied_distance_m[flat]
+    here_m = _distance_here(costmap, lookups, robot_xy)
     # Never nearer to an obstacle than the clearance, or than the robot already is (after a stall).
     occupied_ok = (near_m > costmap.keep_out_m - 1e-9) | (near_m >= here_m - 1e-9)
     return inside & unseen_ok & occupied_ok, inside, occupied_ok
@@ -81,10 +132,9 @@ def _footprint_ok(costmap: "Costmap", pts: np.ndarray, robot_xy: tuple[float, fl
 
 def _first_bad(s: np.ndarray, pts: np.ndarray, ok: np.ndarray, inside: np.ndarray, occupied_ok: np.ndarray,
                step: float) -> FreeAhead:
-    bad = np.flatnonzero(~ok)
-    if len(bad) == 0:
+    i = int(ok.argmin())  # the first False
+    if ok[i]:
         return FreeAhead(float(s[-1] - s[0]))
-    i = int(bad[0])
     reason = "outside the map" if not inside[i] else ("occupied" if not occupied_ok[i] else "not seen free")
     return FreeAhead(float(max(0.0, s[i] - s[0] - step)), (float(pts[i, 0]), float(pts[i, 1])), reason)
 
@@ -96,7 +146,7 @@ def free_ahead(costmap: "Costmap", path: Polyline, s_from_m: float, robot_xy: tu
     s_end = min(path.length_m, s_from_m + horizon_m)
     if s_end <= s_from_m:
         return FreeAhead(0.0)
-    s = np.append(np.arange(s_from_m, s_end, step), s_end)
+    s = np.concatenate((np.arange(s_from_m, s_end, step), (s_end,)))
     pts = path.points_at(s)
     return _first_bad(s, pts, *_footprint_ok(costmap, pts, robot_xy), step)
 
@@ -111,7 +161,7 @@ def free_along_motion(costmap: "Costmap", pose_xy_yaw: tuple[float, float, float
     """
     step = costmap.geometry.cell_size_m / 2.0
     reach = max(abs(speed_mps) * horizon_s, min_reach_m)
-    s = np.append(np.arange(0.0, reach, step), reach)
+    s = np.concatenate((np.arange(0.0, reach, step), (reach,)))
     x, y, yaw = pose_xy_yaw
     curvature = yaw_rate_rps / speed_mps if abs(speed_mps) > 1e-6 else 0.0
     if abs(curvature) > 1e-9:
@@ -120,7 +170,8 @@ def free_along_motion(costmap: "Costmap", pose_xy_yaw: tuple[float, float, float
         ys = y - (np.cos(heading) - np.cos(yaw)) / curvature
     else:
         xs, ys = x + s * np.cos(yaw), y + s * np.sin(yaw)
-    pts = np.stack([xs, ys], axis=1)
+    pts = np.empty((len(s), 2))
+    pts[:, 0], pts[:, 1] = xs, ys
     return _first_bad(s, pts, *_footprint_ok(costmap, pts, (x, y)), step)
 
 
@@ -130,7 +181,7 @@ def free_along_segment(costmap: "Costmap", robot_xy: tuple[float, float], end_xy
     step = costmap.geometry.cell_size_m / 2.0
     a, b = np.asarray(robot_xy, dtype=float), np.asarray(end_xy, dtype=float)
     length = float(np.hypot(*(b - a)))
-    s = np.append(np.arange(0.0, length, step), length)
+    s = np.concatenate((np.arange(0.0, length, step), (length,)))
     pts = a + (b - a) * (s / max(length, 1e-12))[:, None]
     return _first_bad(s, pts, *_footprint_ok(costmap, pts, robot_xy), step)
 

@@ -37,6 +37,7 @@ class MotionMemory:
         self.spacing_m = spacing_m
         self.odometry_timeout_ns = int(odometry_timeout_s * 1e9)
         self._trail: list[tuple[float, float]] = []
+        self._trail_array: np.ndarray | None = None  # the trail as an array, until it next changes
         self.pose: tuple[float, float, float] | None = None
         self.source = ""  # "slam", "odometry" or "" (no pose to trust)
         self.odometry_distance_m = 0.0  # driven on odometry alone since tracking was last good
@@ -71,14 +72,18 @@ class MotionMemory:
     def _add(self, x: float, y: float) -> None:
         trail = self._trail
         if trail:
-            pts = np.asarray(trail)
+            if self._trail_array is None:  # asked every tick; the trail changes every few ticks at most
+                self._trail_array = np.asarray(trail)
+            pts = self._trail_array
             d = np.hypot(pts[:, 0] - x, pts[:, 1] - y)
             near = np.flatnonzero(d < self.spacing_m)
             if len(near) and near[0] < len(trail) - 1:
                 del trail[near[0] + 1:]  # back over ground already on the trail: it is retraced
+                self._trail_array = None
                 return
             if d[-1] < self.spacing_m:
                 return
+        self._trail_array = None
         trail.append((x, y))
         lengths = np.hypot(*np.diff(np.asarray(trail), axis=0).T) if len(trail) > 1 else np.zeros(0)
         while len(trail) > 2 and lengths.sum() > self.trail_length_m:

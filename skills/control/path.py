@@ -1,10 +1,16 @@
 """Polyline geometry for path following: arc length, projection, circle intersection.
 
-Every query works on all segments at once; a path is a few hundred points at most.
+A path is a few hundred points at most. A query looks only at the segments it can concern (those an
+arc-length window meets, those after the follower's progress): all at once with numpy, or, when they
+are a few, one at a time in floats - the same IEEE operations in the same order, so the same answers,
+without a dozen numpy calls on two-element arrays. What a query needs of the path alone (segment ends,
+squared lengths) is worked out once, when the path is built.
 """
 
 from __future__ import annotations
 
+import math
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +28,16 @@ class Projection:
     point_xy: np.ndarray
     segment: int
     cross_track_m: float  # signed: positive when the query point is left of the path
+
+
+_FEW_SEGMENTS = 12
+"""Windows of at most this many segments are projected in floats, longer ones with numpy."""
+
+
+def _clip01(x: float) -> float:
+    """numpy's clip(x, 0, 1) of one float (max first, then min; the same comparisons)."""
+    x = x if x > 0.0 else 0.0
+    return x if x < 1.0 else 1.0
 
 
 class Polyline:
@@ -44,6 +60,21 @@ class Polyline:
         self.seg_len = np.linalg.norm(self.deltas, axis=1)
         self.s_start = np.concatenate([[0.0], np.cumsum(self.seg_len)])[:-1]
         self.length_m = float(self.seg_len.sum())
+        # Per segment, fixed with the path: the divisors the queries use and where each segment ends.
+        # Arc length only grows along the path, so the segments meeting a window are a contiguous run.
+        self._s_end = self.s_start + self.seg_len
+        self._len_sq = np.maximum(self.seg_len**2, 1e-18)
+        self._len_div = np.maximum(self.seg_len, 1e-18)
+        self._knots = np.append(self.s_start, self.length_m)
+        self._s_start_list: list[float] = self.s_start.tolist()
+        self._s_end_list: list[float] = self._s_end.tolist()
+        # The same per segment as Python floats, for windows of a few segments (the follower's
+        # progress window): there a loop of float operations beats a dozen numpy calls on tiny arrays,
+        # and gives the same numbers (the same IEEE operations in the same order).
+        self._segments: list[tuple[float, float, float, float, float, float, float, float]] = list(zip(
+            self.starts[:, 0].tolist(), self.starts[:, 1].tolist(), self.deltas[:, 0].tolist(),
+            self.deltas[:, 1].tolist(), self.seg_len.tolist(), self._len_sq.tolist(), self._len_div.tolist(),
+            self._s_start_list, strict=True))
 
     @property
     def end(self) -> np.ndarray:
@@ -53,18 +84,20 @@ class Polyline:
     def point_at(self, s_m: float) -> np.ndarray:
         """Point at arc length ``s_m`` (clamped to the path)."""
         s = min(max(s_m, 0.0), self.length_m)
-        k = int(np.clip(np.searchsorted(self.s_start, s, side="right") - 1, 0, len(self.seg_len) - 1))
+        k = min(max(bisect_right(self._s_start_list, s) - 1, 0), len(self._s_start_list) - 1)
         if self.seg_len[k] == 0.0:
             start: np.ndarray = self.starts[k].copy()
             return start
-        point: np.ndarray = self.starts[k] + self.deltas[k] * ((s - self.s_start[k]) / self.seg_len[k])
+        point: np.ndarray = self.starts[k] + self.deltas[k] * ((s - self._s_start_list[k]) / self.seg_len[k])
         return point
 
     def points_at(self, s_m: np.ndarray) -> np.ndarray:
         """Points at many arc lengths at once (clamped to the path), (N, 2)."""
-        s = np.clip(np.asarray(s_m, dtype=float), 0.0, self.length_m)
-        knots = np.append(self.s_start, self.length_m)
-        return np.stack([np.interp(s, knots, self.points[:, 0]), np.interp(s, knots, self.points[:, 1])], axis=1)
+        s = np.asarray(s_m, dtype=float).clip(0.0, self.length_m)
+        out = np.empty((len(s), 2))
+        out[:, 0] = np.interp(s, self._knots, self.points[:, 0])
+        out[:, 1] = np.interp(s, self._knots, self.points[:, 1])
+        return out
 
     def project(self, xy: np.ndarray, s_min_m: float = 0.0, s_max_m: float = np.inf,
                 tie_m: float = 1e-3) -> Projection:
@@ -76,25 +109,50 @@ class Polyline:
         p = np.asarray(xy, dtype=float)
         if not np.all(np.isfinite(p)):
             raise PathError(f"cannot project a non-finite point {p.tolist()} onto the path")
-        length_sq = np.maximum(self.seg_len**2, 1e-18)
-        t = np.einsum("ij,ij->i", p - self.starts, self.deltas) / length_sq
+        # The usable segments: those whose arc-length span meets the window; none: every segment, whole.
+        lo = bisect_left(self._s_end_list, s_min_m)
+        hi = bisect_right(self._s_start_list, s_max_m)
+        if lo >= hi:
+            lo, hi, s_min_m, s_max_m = 0, len(self._segments), -np.inf, np.inf
+        if hi - lo <= _FEW_SEGMENTS:
+            return self._project_few(float(p[0]), float(p[1]), lo, hi, s_min_m, s_max_m, tie_m)
+        starts, deltas, s_start = self.starts[lo:hi], self.deltas[lo:hi], self.s_start[lo:hi]
+        t = np.einsum("ij,ij->i", p - starts, deltas) / self._len_sq[lo:hi]
         # Clamp each segment's foot point into the allowed arc-length window.
-        t_lo = np.clip((s_min_m - self.s_start) / np.maximum(self.seg_len, 1e-18), 0.0, 1.0)
-        t_hi = np.clip((s_max_m - self.s_start) / np.maximum(self.seg_len, 1e-18), 0.0, 1.0)
-        usable = (self.s_start + self.seg_len >= s_min_m) & (self.s_start <= s_max_m)
-        if not usable.any():
-            usable[:] = True
-            t_lo[:], t_hi[:] = 0.0, 1.0
-        t = np.clip(t, t_lo, t_hi)
-        feet = self.starts + t[:, None] * self.deltas
+        t = t.clip(((s_min_m - s_start) / self._len_div[lo:hi]).clip(0.0, 1.0),
+                   ((s_max_m - s_start) / self._len_div[lo:hi]).clip(0.0, 1.0))
+        feet = starts + t[:, None] * deltas
         dist = np.linalg.norm(feet - p, axis=1)
-        dist[~usable] = np.inf
-        k = int(np.flatnonzero(dist <= dist.min() + tie_m)[0])
-        d = self.deltas[k]
-        rel = p - feet[k]
-        side = np.sign(d[0] * rel[1] - d[1] * rel[0]) if self.seg_len[k] > 0 else 1.0
-        return Projection(float(self.s_start[k] + t[k] * self.seg_len[k]), feet[k], k,
-                          float(side * dist[k]))
+        i = int((dist <= np.minimum.reduce(dist) + tie_m).argmax())  # the first of the nearest
+        k = lo + i
+        dx, dy = float(deltas[i, 0]), float(deltas[i, 1])
+        foot = feet[i]
+        rx, ry = float(p[0] - foot[0]), float(p[1] - foot[1])
+        cross = dx * ry - dy * rx
+        side = (1.0 if cross > 0 else -1.0 if cross < 0 else 0.0) if self.seg_len[k] > 0 else 1.0
+        return Projection(float(s_start[i] + t[i] * self.seg_len[k]), foot, k, float(side * dist[i]))
+
+    def _project_few(self, px: float, py: float, lo: int, hi: int, s_min_m: float, s_max_m: float,
+                     tie_m: float) -> Projection:
+        """`project` over segments lo..hi-1, one at a time in floats (the same operations)."""
+        found: list[tuple[float, float, float, float]] = []  # (distance, foot x, foot y, t) per segment
+        for sx, sy, dx, dy, _, len_sq, len_div, s0 in self._segments[lo:hi]:
+            t = ((px - sx) * dx + (py - sy) * dy) / len_sq
+            t_lo, t_hi = _clip01((s_min_m - s0) / len_div), _clip01((s_max_m - s0) / len_div)
+            t = t if t > t_lo else t_lo
+            t = t if t < t_hi else t_hi
+            fx, fy = sx + t * dx, sy + t * dy
+            ex, ey = fx - px, fy - py
+            found.append((math.sqrt(ex * ex + ey * ey), fx, fy, t))
+        nearest = min(d for d, _, _, _ in found) + tie_m
+        i = next(i for i, f in enumerate(found) if f[0] <= nearest)  # the first of the nearest
+        dist, fx, fy, t = found[i]
+        k = lo + i
+        _, _, dx, dy, seg_len, _, _, s0 = self._segments[k]
+        rx, ry = px - fx, py - fy
+        cross = dx * ry - dy * rx
+        side = (1.0 if cross > 0 else -1.0 if cross < 0 else 0.0) if seg_len > 0 else 1.0
+        return Projection(s0 + t * seg_len, np.array([fx, fy]), k, side * dist)
 
     def exit_point(self, centre_xy: np.ndarray, radius_m: float, s_from_m: float) -> tuple[float, np.ndarray] | None:
         """First point after ``s_from_m`` where the path leaves the circle, as (s, xy), or None.
@@ -103,16 +161,36 @@ class Polyline:
         path, the later one, searched from the robot's current progress onward.
         """
         c = np.asarray(centre_xy, dtype=float)
-        rel = self.starts - c
-        a = np.maximum(self.seg_len**2, 1e-18)
-        b = 2.0 * np.einsum("ij,ij->i", self.deltas, rel)
-        cc = np.einsum("ij,ij->i", rel, rel) - radius_m**2
-        disc = b * b - 4.0 * a * cc
+        # A segment ending before s_from_m has no exit after it (an exit lies on its segment), and the
+        # exits of later segments lie no earlier: the first segment with one has the first. The next
+        # few segments are tried one at a time in floats, the rest (if need be) all at once.
+        lo = bisect_left(self._s_end_list, s_from_m)
+        cx, cy = float(c[0]), float(c[1])
+        r_sq = radius_m**2
+        few = min(lo + _FEW_SEGMENTS, len(self._segments))
+        for k in range(lo, few):
+            sx, sy, dx, dy, seg_len, len_sq, _, s0 = self._segments[k]
+            rx, ry = sx - cx, sy - cy
+            b = 2.0 * (dx * rx + dy * ry)
+            disc = b * b - 4.0 * len_sq * ((rx * rx + ry * ry) - r_sq)
+            if not disc >= 0.0:
+                continue
+            t_exit = (-b + math.sqrt(disc)) / (2.0 * len_sq)
+            s_exit = s0 + t_exit * seg_len
+            if t_exit >= 0.0 and t_exit <= 1.0 and s_exit >= s_from_m and seg_len > 0:
+                return s_exit, np.array([sx + t_exit * dx, sy + t_exit * dy])
+        lo = few
+        starts, deltas, seg_len_a = self.starts[lo:], self.deltas[lo:], self.seg_len[lo:]
+        rel = starts - c
+        a = self._len_sq[lo:]
+        b_a = 2.0 * np.einsum("ij,ij->i", deltas, rel)
+        cc = np.einsum("ij,ij->i", rel, rel) - r_sq
+        disc_a = b_a * b_a - 4.0 * a * cc
         with np.errstate(invalid="ignore"):
-            t_exit = (-b + np.sqrt(disc)) / (2.0 * a)
-        s_exit = self.s_start + t_exit * self.seg_len
-        valid = (disc >= 0.0) & (t_exit >= 0.0) & (t_exit <= 1.0) & (s_exit >= s_from_m) & (self.seg_len > 0)
+            t_a = (-b_a + np.sqrt(disc_a)) / (2.0 * a)
+        s_a = self.s_start[lo:] + t_a * seg_len_a
+        valid = (disc_a >= 0.0) & (t_a >= 0.0) & (t_a <= 1.0) & (s_a >= s_from_m) & (seg_len_a > 0)
         if not valid.any():
             return None
-        k = int(np.flatnonzero(valid)[np.argmin(s_exit[valid])])
-        return float(s_exit[k]), self.starts[k] + t_exit[k] * self.deltas[k]
+        k = int(np.flatnonzero(valid)[np.argmin(s_a[valid])])
+        return float(s_a[k]), starts[k] + t_a[k] * deltas[k]
