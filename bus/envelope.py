@@ -22,6 +22,22 @@ def pack(stamp_ns: int, seq: int, sender_utf8: bytes) -> bytes:
     return _HEAD.pack(MAGIC, stamp_ns, seq) + sender_utf8
 
 
+def unpack(data: bytes | None) -> tuple[int, int, str]:
+    """(stamp ns, sequence, sender) of attachment bytes, without building an Envelope (the receive
+    hot path); no attachment is (0, 0, "")."""
+    if not data:
+        return 0, 0, ""
+    if len(data) < _HEAD.size:
+        raise BadEnvelopeError(f"attachment of {len(data)} bytes is shorter than the envelope")
+    magic, stamp_ns, seq = _HEAD.unpack_from(data)
+    if magic != MAGIC:
+        raise BadEnvelopeError("attachment is not an sk8o envelope")
+    try:
+        return stamp_ns, seq, data[_HEAD.size:].decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise BadEnvelopeError("sender name is not UTF-8") from exc
+
+
 @dataclass(frozen=True)
 class Envelope:
     stamp_ns: int
@@ -33,15 +49,4 @@ class Envelope:
 
     @classmethod
     def decode(cls, data: bytes | None) -> "Envelope":
-        if not data:
-            return cls(0, 0, "")
-        if len(data) < _HEAD.size:
-            raise BadEnvelopeError(f"attachment of {len(data)} bytes is shorter than the envelope")
-        magic, stamp_ns, seq = _HEAD.unpack_from(data)
-        if magic != MAGIC:
-            raise BadEnvelopeError("attachment is not an sk8o envelope")
-        try:
-            sender = data[_HEAD.size:].decode("utf-8")
-        except UnicodeDecodeError as exc:
-            raise BadEnvelopeError("sender name is not UTF-8") from exc
-        return cls(stamp_ns, seq, sender)
+        return cls(*unpack(data))

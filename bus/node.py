@@ -29,8 +29,9 @@ from foxglove_schemas_protobuf.Log_pb2 import Log
 from google.protobuf.message import DecodeError, Message
 
 from bus.config import BusConfig
-from bus.envelope import BadEnvelopeError, Envelope
+from bus.envelope import BadEnvelopeError
 from bus.envelope import pack as pack_envelope
+from bus.envelope import unpack as unpack_envelope
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import Rate, Topic, key_expr, split_key
 from bus_schemas.registry import topic as lookup_topic
@@ -142,6 +143,17 @@ def expected_encoding(t: Topic) -> str:
     return text
 
 
+_ENCODING_OBJECTS: dict[str, zenoh.Encoding] = {}
+
+
+def expected_encoding_object(t: Topic) -> zenoh.Encoding:
+    """The same as a Zenoh Encoding: comparing objects skips formatting the sample's as text."""
+    enc = _ENCODING_OBJECTS.get(t.name)
+    if enc is None:
+        enc = _ENCODING_OBJECTS[t.name] = encoding_for(t)
+    return enc
+
+
 class Publisher(Generic[M]):
     """Stamps, sequences and sends one topic's messages."""
 
@@ -161,16 +173,18 @@ class Publisher(Generic[M]):
         self._sender = node.name.encode("utf-8")
         self._stats = node._stats[t.name]
 
-    def publish(self, msg: M, stamp_ns: int | None = None) -> int:
-        """Send ``msg``; returns its sequence number."""
+    def publish(self, msg: M, stamp_ns: int | None = None, tapped: bool = True) -> int:
+        """Send ``msg``; returns its sequence number. ``tapped=False`` keeps it from the node's taps
+        (an in-process recording that keeps only some camera frames)."""
         if not isinstance(msg, self.topic.message_type):
             raise TypeError(
                 f"topic {self.topic.name} carries {self.topic.type_name}, not {type(msg).__name__}"
             )
         payload = msg.SerializeToString()
-        return self.publish_bytes(payload, stamp_ns)
+        return self.publish_bytes(payload, stamp_ns, tapped=tapped)
 
-    def publish_bytes(self, payload: bytes, stamp_ns: int | None = None, seq: int | None = None) -> int:
+    def publish_bytes(self, payload: bytes, stamp_ns: int | None = None, seq: int | None = None,
+                      tapped: bool = True) -> int:
         """Send an already serialized payload (replay keeps the recorded bytes unchanged)."""
         with self._lock:
             self._seq += 1
@@ -179,7 +193,7 @@ class Publisher(Generic[M]):
         if self._node.send_to_bus:
             self._pub.put(payload, attachment=pack_envelope(stamp, seq, self._sender))
         self._stats.published += 1
-        for tap in self._node.taps:
+        for tap in self._node.taps if tapped else ():
             tap(self.topic.name, payload, stamp, seq)
         return seq
 
@@ -291,32 +305,38 @@ class Node:
         return reader
 
     def _decode(self, t: Topic, sample: zenoh.Sample) -> Received | None:
+        """The typed message of a sample, or None (counted) when it is not one of ``t``'s.
+
+        On every message of every node: the encoding is compared as a Zenoh object (no text) and
+        the envelope unpacked to a tuple (no dataclass), which keeps sk8o's share of a pose's trip
+        small next to the transport's (benchmarks/bus_latency.py).
+        """
         received_ns = self.clock.now_ns()
         st = self._stats[t.name]
         st.received += 1
-        encoding = str(sample.encoding)
-        if encoding != expected_encoding(t):
+        if sample.encoding != expected_encoding_object(t):
             st.wrong_type += 1
-            self._report(t.name, f"message of type '{encoding}' dropped: the topic carries "
+            self._report(t.name, f"message of type '{sample.encoding}' dropped: the topic carries "
                                  f"'{expected_encoding(t)}'")
             return None
+        attachment = sample.attachment
         try:
-            env = Envelope.decode(sample.attachment.to_bytes() if sample.attachment is not None else None)
+            stamp_ns, seq, sender = unpack_envelope(attachment.to_bytes() if attachment is not None else None)
             msg = t.message_type()
             msg.ParseFromString(sample.payload.to_bytes())
         except (DecodeError, BadEnvelopeError, ValueError) as exc:
             st.malformed += 1
             self._report(t.name, f"malformed message dropped: {exc}")
             return None
-        if self._judges_stamps and env.sender != self.name:
-            ahead_ns = env.stamp_ns - received_ns
-            self._skews[env.sender or "?"].add(ahead_ns / 1e9)
+        if self._judges_stamps and sender != self.name:
+            ahead_ns = stamp_ns - received_ns
+            self._skews[sender or "?"].add(ahead_ns / 1e9)
             if ahead_ns > self._future_tolerance_ns:
                 st.future_stamp += 1
-                self._report(t.name, f"message from '{env.sender}' stamped {ahead_ns / 1e9:.2f} s in the "
+                self._report(t.name, f"message from '{sender}' stamped {ahead_ns / 1e9:.2f} s in the "
                                      f"future dropped (tolerance {FUTURE_STAMP_TOLERANCE_S:g} s)")
                 return None
-        return Received(t.name, msg, env.stamp_ns, env.seq, env.sender, received_ns)
+        return Received(t.name, msg, stamp_ns, seq, sender, received_ns)
 
     def refuse(self, topic_name: str, why: str) -> None:
         """Count a well-formed message that a check of its contents or sender refused."""

@@ -2,7 +2,10 @@
 
 Samples arrive on a Zenoh thread and are handed to a writer thread through a queue, so a slow disk
 never stalls the session. The open chunk is flushed at least every ``flush_period_s`` (default 0.5 s):
-a SIGKILL loses at most that much.
+a SIGKILL loses at most that much. Log times follow the bus's `clock` when one ticks (a simulation or
+a replay: bus/bus_time.py), so they agree with the messages' header stamps; the Foxglove channels
+derived from the messages (common/foxglove_channels.py) are written beside them unless ``foxglove``
+is off.
 """
 
 from __future__ import annotations
@@ -17,9 +20,11 @@ from typing import Callable, Iterable
 
 import zenoh
 
+from bus.bus_time import BusTime
 from bus.envelope import BadEnvelopeError, Envelope
 from bus.node import Node, expected_encoding
 from bus_schemas.registry import TOPICS, split_key
+from common.foxglove_channels import FoxgloveChannels
 from common.recording import McapRecordingWriter
 
 log = logging.getLogger("sk8o.recorder")
@@ -29,10 +34,13 @@ class Recorder:
     """Records a robot's topics from a node's session until :meth:`close`."""
 
     def __init__(self, node: Node, path: str | Path, topics: Iterable[str] | None = None,
-                 flush_period_s: float = 0.5, metadata: dict[str, str] | None = None) -> None:
+                 flush_period_s: float = 0.5, metadata: dict[str, str] | None = None,
+                 foxglove: bool = True) -> None:
         self.node = node
         self.patterns = list(topics or [])
-        self.writer = McapRecordingWriter(path, metadata={"robot": node.bus.robot, **(metadata or {})})
+        self.time = BusTime(node.clock)
+        self.writer = McapRecordingWriter(path, metadata={"robot": node.bus.robot, **(metadata or {})},
+                                          foxglove=FoxgloveChannels() if foxglove else None)
         self.flush_period_s = flush_period_s
         self.skipped = 0
         self.wrong_type = 0  # messages whose encoding is not their topic's type: never written
@@ -63,7 +71,9 @@ class Recorder:
                 env = Envelope.decode(att)
             except BadEnvelopeError:
                 env = Envelope(0, 0)
-            self._queue.put((name, sample.payload.to_bytes(), self.node.clock.now_ns(), env))
+            payload = sample.payload.to_bytes()
+            self.time.observe(name, payload)
+            self._queue.put((name, payload, self.time.now_ns(), env))
         except Exception as exc:  # noqa: BLE001 - never let one sample kill the recorder
             self.skipped += 1
             log.debug("sample skipped: %s", exc)
@@ -74,7 +84,7 @@ class Recorder:
 
     def write_direct(self, name: str, data: bytes, stamp_ns: int, seq: int) -> None:
         """Record a message that did not come through Zenoh (in-process producers)."""
-        self._queue.put((name, data, self.node.clock.now_ns(), Envelope(stamp_ns, seq)))
+        self._queue.put((name, data, self.time.now_ns(), Envelope(stamp_ns, seq)))
 
     def _run(self) -> None:
         last_flush = time.monotonic()
@@ -85,9 +95,9 @@ class Recorder:
                 item = None
             if item is not None:
                 name, data, log_ns, env = item
-                if self._limit is None or self.writer.messages < self._limit[0]:
+                if self._limit is None or self.writer.bus_messages < self._limit[0]:
                     self.writer.write(name, data, log_ns, env.stamp_ns or log_ns, env.seq)
-                    if self._limit is not None and self.writer.messages >= self._limit[0]:
+                    if self._limit is not None and self.writer.bus_messages >= self._limit[0]:
                         self._limit[1].set()
             now = time.monotonic()
             if now - last_flush >= self.flush_period_s:
@@ -104,7 +114,8 @@ class Recorder:
         return self._queue.empty()
 
     def status(self) -> str:
-        return (f"recording {self.writer.path.name}: {self.writer.messages} msgs, "
+        return (f"recording {self.writer.path.name}: {self.writer.bus_messages} msgs "
+                f"(+{self.writer.derived_messages} Foxglove), "
                 f"{self.writer.bytes / 1e6:.1f} MB, {len(self.writer.per_topic)} topics")
 
     def close(self) -> None:
@@ -119,11 +130,11 @@ class Recorder:
 
 def run_recorder(node: Node, path: str | Path, topics: Iterable[str] | None,
                  status: Callable[[str], None] | None = None, duration_s: float | None = None,
-                 max_messages: int | None = None) -> Recorder:
+                 max_messages: int | None = None, foxglove: bool = True) -> Recorder:
     """Record until SIGINT/SIGTERM, ``duration_s`` of wall time, or ``max_messages`` written."""
     from bus.node import install_signal_handlers
 
-    rec = Recorder(node, path, topics)
+    rec = Recorder(node, path, topics, foxglove=foxglove)
     if max_messages is not None:
         rec.limit(max_messages, node.stop_event)
     install_signal_handlers(node.stop_event)

@@ -563,3 +563,19 @@ class NodeDiagnostics(_message.Message):
     max_abs_skew_s: float
     warnings: _containers.RepeatedScalarFieldContainer[str]
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., node: _Optional[str] = ..., uptime_s: _Optional[float] = ..., topics: _Optional[_Iterable[_Union[TopicCounters, _Mapping]]] = ..., tick_overruns: _Optional[int] = ..., skews: _Optional[_Iterable[_Union[SenderSkew, _Mapping]]] = ..., max_abs_skew_s: _Optional[float] = ..., warnings: _Optional[_Iterable[str]] = ...) -> None: ...
+
+class TreeText(_message.Message):
+    __slots__ = ("timestamp", "tick", "root", "command", "lines", "text")
+    TIMESTAMP_FIELD_NUMBER: _ClassVar[int]
+    TICK_FIELD_NUMBER: _ClassVar[int]
+    ROOT_FIELD_NUMBER: _ClassVar[int]
+    COMMAND_FIELD_NUMBER: _ClassVar[int]
+    LINES_FIELD_NUMBER: _ClassVar[int]
+    TEXT_FIELD_NUMBER: _ClassVar[int]
+    timestamp: _timestamp_pb2.Timestamp
+    tick: int
+    root: str
+    command: str
+    lines: _containers.RepeatedScalarFieldContainer[str]
+    text: str
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., tick: _Optional[int] = ..., root: _Optional[str] = ..., command: _Optional[str] = ..., lines: _Optional[_Iterable[str]] = ..., text: _Optional[str] = ...) -> None: ...

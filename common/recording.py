@@ -1,8 +1,11 @@
 """MCAP recordings: writing bus messages unchanged, reading them back typed, recovering cut files.
 
 Channels are protobuf with a FileDescriptorSet schema (or `lcm` with the .lcm text for the robot
-link), so a recording is self-describing and opens in Foxglove. The writer flushes a chunk at least
-every ``flush_period_s`` so a crash loses at most that much.
+link), so a recording is self-describing and opens in Foxglove. Given a :class:`FoxgloveChannels`,
+the writer also writes the Foxglove well-known messages derived from each bus message (transforms,
+poses, markers, camera images, the tree as text) at the source's log time, so the file shows the run
+in Foxglove as it is. The writer flushes a chunk at least every ``flush_period_s`` so a crash loses
+at most that much.
 """
 
 from __future__ import annotations
@@ -22,7 +25,8 @@ from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 from mcap_protobuf.schema import build_file_descriptor_set
 
-from bus_schemas.registry import TOPICS, Topic
+from bus_schemas.registry import TOPICS
+from common.foxglove_channels import DERIVED_TYPES, Derived, FoxgloveChannels
 
 PROFILE = "sk8o"
 CHUNK_SIZE = 64 * 1024
@@ -35,7 +39,8 @@ class RecordingError(RuntimeError):
 class McapRecordingWriter:
     """Thread-safe MCAP writer keyed by topic name; one channel per topic."""
 
-    def __init__(self, path: str | Path, chunk_size: int = CHUNK_SIZE, metadata: dict[str, str] | None = None):
+    def __init__(self, path: str | Path, chunk_size: int = CHUNK_SIZE, metadata: dict[str, str] | None = None,
+                 foxglove: FoxgloveChannels | None = None):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file: IO[bytes] = open(self.path, "wb")
@@ -49,19 +54,24 @@ class McapRecordingWriter:
         self.messages = 0
         self.bytes = 0
         self.per_topic: dict[str, int] = {}
+        self.foxglove = foxglove
+        self.derived_messages = 0  # of self.messages, the Foxglove channels' (not bus messages)
+        self.derived_bytes = 0  # of self.bytes, what the Foxglove channels take
+        self._derived_seq: dict[str, int] = {}
         self._finished = False
 
-    def _protobuf_channel(self, t: Topic) -> int:
-        if t.name not in self._channels:
-            if t.type_name not in self._schemas:
-                fds = build_file_descriptor_set(t.message_type)
-                self._schemas[t.type_name] = self._writer.register_schema(
-                    name=t.type_name, encoding="protobuf", data=fds.SerializeToString()
+    def _protobuf_channel(self, topic: str, message_type: type[Message]) -> int:
+        if topic not in self._channels:
+            type_name = message_type.DESCRIPTOR.full_name
+            if type_name not in self._schemas:
+                fds = build_file_descriptor_set(message_type)
+                self._schemas[type_name] = self._writer.register_schema(
+                    name=type_name, encoding="protobuf", data=fds.SerializeToString()
                 )
-            self._channels[t.name] = self._writer.register_channel(
-                topic=t.name, message_encoding="protobuf", schema_id=self._schemas[t.type_name]
+            self._channels[topic] = self._writer.register_channel(
+                topic=topic, message_encoding="protobuf", schema_id=self._schemas[type_name]
             )
-        return self._channels[t.name]
+        return self._channels[topic]
 
     def _raw_channel(self, topic: str, encoding: str, schema_name: str, schema_encoding: str,
                      schema_data: bytes) -> int:
@@ -77,13 +87,37 @@ class McapRecordingWriter:
         return self._channels[topic]
 
     def write(self, topic_name: str, data: bytes, log_time_ns: int, publish_time_ns: int, seq: int) -> None:
-        """Write a registry topic's serialized payload unchanged."""
+        """Write a registry topic's serialized payload unchanged (and what Foxglove derives from it)."""
         t = TOPICS[topic_name]
         with self._lock:
             if self._finished:
                 return
-            channel = self._protobuf_channel(t)
+            channel = self._protobuf_channel(t.name, t.message_type)
             self._add(channel, topic_name, data, log_time_ns, publish_time_ns, seq)
+            if self.foxglove is not None and self.foxglove.wants(topic_name):
+                self._add_derived(self.foxglove.derive_bytes(topic_name, data), log_time_ns, publish_time_ns)
+
+    def write_derived_only(self, topic_name: str, msg: Message, log_time_ns: int, publish_time_ns: int) -> None:
+        """Only the Foxglove channels of a message not recorded itself (camera frames between the
+        recorded ones: their JPEG previews are a small fraction of the raw frame)."""
+        if self.foxglove is None or not self.foxglove.wants(topic_name):
+            return
+        with self._lock:
+            if not self._finished:
+                self._add_derived(self.foxglove.derive(topic_name, msg), log_time_ns, publish_time_ns)
+
+    def _add_derived(self, derived: list[Derived], log_time_ns: int, publish_time_ns: int) -> None:
+        for d in derived:
+            seq = self._derived_seq[d.topic] = self._derived_seq.get(d.topic, 0) + 1
+            self._add(self._protobuf_channel(d.topic, d.message_type), d.topic, d.data, log_time_ns,
+                      publish_time_ns, seq)
+            self.derived_messages += 1
+            self.derived_bytes += len(d.data)
+
+    @property
+    def bus_messages(self) -> int:
+        """Messages written as they came (not derived)."""
+        return self.messages - self.derived_messages
 
     def write_raw(self, topic: str, data: bytes, log_time_ns: int, *, encoding: str, schema_name: str,
                   schema_encoding: str, schema_data: bytes, publish_time_ns: int | None = None,
@@ -136,11 +170,13 @@ class RecordedMessage:
     schema_name: str
 
     def decode(self) -> Message:
-        """The typed message (registry topics only); DecodeError-derived RecordingError otherwise."""
+        """The typed message (registry topics and their derived Foxglove channels); a RecordingError
+        for other channels and for bytes that do not parse."""
         t = TOPICS.get(self.topic)
-        if t is None or self.message_encoding != "protobuf":
+        message_type = t.message_type if t is not None else DERIVED_TYPES.get(self.topic)
+        if message_type is None or self.message_encoding != "protobuf":
             raise RecordingError(f"channel {self.topic} ({self.message_encoding}) is not a registry topic")
-        msg = t.message_type()
+        msg = message_type()
         try:
             msg.ParseFromString(self.data)
         except DecodeError as exc:

@@ -5,7 +5,7 @@ message): node status changes with the node's own feedback, mission state change
 changes, replans with their trigger, mapping pauses and resumes, watchdog and e-stop events, and (in
 simulated runs) every contact of the robot with an obstacle, from `sim/truth`. `tree_at`
 shows the whole tree at one instant with the blackboard and the inputs that tick saw, which answers
-"why did the robot do that at t = 12.3 s?".
+"why did the robot do that at t = 12.3 s?"; `write_tree_png` draws that tree as a picture.
 """
 
 from __future__ import annotations
@@ -17,10 +17,11 @@ from pathlib import Path
 
 from bus_schemas import sk8o_msgs_pb2 as m
 from common.recording import RecordedMessage, RecordingError
+from common.treewalk import walk_tree
 from debug.diagnostics import summary as diagnostics_summary
 from debug.diagnostics import table as diagnostics_table
 from debug.scan import ScannedRecording, scan
-from debug.treewalk import walk_tree
+from debug.tree_picture import layout_tree, write_png
 
 # Topics decoded for the timeline; everything else (camera frames, grids, poses) is only counted.
 TIMELINE_TOPICS = ("executive/tree", "executive/status", "slam/tracking", "plan/path", "perception/control",
@@ -237,6 +238,13 @@ def tree_at(path: str | Path, t_s: float, scanned: ScannedRecording | None = Non
     return TreeAt(rec.rel_s(chosen.log_time_ns), chosen_snap.tick, chosen_snap.mission, chosen_snap.root_status,
                   {"speed_mps": c.speed_mps, "yaw_rate_rps": c.yaw_rate_rps, "source": c.source}, nodes,
                   blackboard, [kv.key for kv in chosen_snap.blackboard_changes], inputs)
+
+
+def write_tree_png(tree: TreeAt, path: str | Path) -> Path:
+    """The tree at an instant drawn as the tree page draws it (debug.tree_picture), to a PNG file."""
+    snap = m.TreeSnapshot(tick=tree.tick, mission=tree.mission, root_status=tree.root_status,
+                          nodes=[m.TreeNode(**n) for n in tree.nodes])
+    return write_png(layout_tree(snap), path, tree.t_s)
 
 
 def _first_tree_s(rec: ScannedRecording) -> float:

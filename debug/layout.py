@@ -1,8 +1,8 @@
 """The Foxglove layout shipped in docs/foxglove-layout.json, built with foxglove-sdk's layout model.
 
-One layout serves both ways of looking at a run: `sk8o view` (its derived topics: /map/grid,
-/slam/pose_in_map, /plan/markers, /executive/tree_text, ...) and an MCAP recording opened directly
-in the app (the bus topics: map/grid, executive/tree, ...). Regenerate with
+One layout serves both ways of looking at a run: a recording opened in the app and `sk8o view` have
+the same channels under the same names (the bus topics and the Foxglove channels derived from them,
+common/foxglove_channels.py), so every panel names each topic once. Regenerate with
 `python3 -m debug.layout docs/foxglove-layout.json`.
 """
 
@@ -14,8 +14,19 @@ from pathlib import Path
 
 import foxglove.layouts as fl
 
+from common.foxglove_channels import (
+    BASE_FRAME,
+    CALIBRATION_TOPIC,
+    COLOUR_TOPIC,
+    DEPTH_TOPIC,
+    LOG_TOPIC,
+    MAP_FRAME,
+    MARKERS_TOPIC,
+    POSE_TOPIC,
+    TREE_TEXT_TOPIC,
+    TRUTH_TOPIC,
+)
 from common.gridmap import LOGODDS_MAX, LOGODDS_MIN
-from debug.view import COLOUR_TOPIC, DEPTH_TOPIC, LOG_TOPIC, MARKERS_TOPIC, POSE_TOPIC, TREE_TEXT_TOPIC, TRUTH_TOPIC
 
 
 def _grid_settings() -> fl.BaseRendererGridTopicSettings:
@@ -25,23 +36,22 @@ def _grid_settings() -> fl.BaseRendererGridTopicSettings:
 
 def build_layout() -> fl.Layout:
     scene = fl.ThreeDeePanel(title="map, pose, path", config=fl.ThreeDeeConfig(
-        fixed_frame="map", follow_tf="base_link", follow_mode="follow-position",
+        fixed_frame=MAP_FRAME, follow_tf=BASE_FRAME, follow_mode="follow-position",
         topics={
-            "/map/grid": _grid_settings(),
             "map/grid": _grid_settings(),
             POSE_TOPIC: fl.BaseRendererPoseTopicSettings(visible=True, type="arrow", color="#1f5ac8"),
             TRUTH_TOPIC: fl.BaseRendererPoseTopicSettings(visible=True, type="arrow", color="#28a028"),
             MARKERS_TOPIC: fl.BaseRendererSceneUpdateTopicSettings(visible=True),
         }))
     colour = fl.ImagePanel(title="camera colour", config=fl.ImageConfig(
-        image_mode=fl.ImageModeConfig(image_topic=COLOUR_TOPIC)))
+        image_mode=fl.ImageModeConfig(image_topic=COLOUR_TOPIC, calibration_topic=CALIBRATION_TOPIC)))
     depth = fl.ImagePanel(title="camera depth", config=fl.ImageConfig(
         image_mode=fl.ImageModeConfig(image_topic=DEPTH_TOPIC, color_mode="colormap", color_map="turbo",
                                       min_value=0.0, max_value=6000.0)))
     tree = fl.RawMessagesPanel(title="tree status", config=fl.RawMessagesConfig(
         topic_path=f"{TREE_TEXT_TOPIC}.lines", expansion="all"))
     status = fl.RawMessagesPanel(title="mission status", config=fl.RawMessagesConfig(
-        topic_path="/executive/status", expansion="all"))
+        topic_path="executive/status", expansion="all"))
     decisions = fl.LogPanel(title="decisions", config=fl.LogConfig(topic_to_render=LOG_TOPIC))
     right = fl.SplitContainer(direction="column", items=[
         fl.SplitItem(proportion=1, content=fl.SplitContainer(direction="row", items=[

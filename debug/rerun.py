@@ -19,8 +19,8 @@ from typing import Sequence
 from bus_schemas import sk8o_msgs_pb2 as m
 from common.received import Received
 from common.recording import RecordedMessage, RecordingError
+from common.treewalk import walk_snapshot
 from debug.scan import scan
-from debug.treewalk import walk_snapshot
 from executive.inputs import INPUT_TOPICS, InputCollector
 from executive.mission import load_mission
 from executive.runtime import Executive

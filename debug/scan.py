@@ -274,6 +274,8 @@ def scan(path: str | Path, keep: Iterable[str] = (), until_s: float | None = Non
     path = Path(path)
     if not path.exists():
         raise RecordingError(f"{path}: no such recording")
+    if not path.is_file():
+        raise RecordingError(f"{path}: not a file (a recording is one .mcap file)")
     out = ScannedRecording(path)
     with open(path, "rb") as f:
         size = path.stat().st_size

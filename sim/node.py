@@ -206,6 +206,16 @@ def truth_to_msg(truth: Truth):
     return msg
 
 
+def clock_tick(now_ns: int, rate: float):
+    """The `clock` message: simulated time, and 1.0 when it runs at the wall clock's pace (0: as
+    fast as the consumers answer)."""
+    from bus_schemas import sk8o_msgs_pb2 as m
+
+    tick = m.ClockTick(rate=rate)
+    tick.now.FromNanoseconds(int(now_ns))
+    return tick
+
+
 def robot_state_msg(truth: Truth):
     """sk8o.RobotState as the motor board would report it after this step (odometry always valid)."""
     from bus_schemas import sk8o_msgs_pb2 as m
@@ -294,11 +304,7 @@ class SimNode(Node):
         return truth
 
     def _publish_clock(self) -> None:
-        from bus_schemas import sk8o_msgs_pb2 as m
-
-        tick = m.ClockTick(rate=0.0 if self.mode == "lockstep" else 1.0)
-        tick.now.FromNanoseconds(self.clock.now_ns())
-        self.publish("clock", tick)
+        self.publish("clock", clock_tick(self.clock.now_ns(), 0.0 if self.mode == "lockstep" else 1.0))
 
     def start(self) -> None:
         """Real time: step every period on the node's clock, on a timer thread."""

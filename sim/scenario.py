@@ -29,6 +29,7 @@ from bus.node import DIAGNOSTICS_PERIOD_S, Received
 from bus_schemas import sk8o_msgs_pb2 as m
 from common.camera import D455_640x480, RgbdFrame, frame_to_msg
 from common.clock import nanoseconds
+from common.foxglove_channels import FoxgloveChannels
 from common.recording import McapRecordingWriter
 from executive.inputs import InputCollector
 from executive.mission import load_mission
@@ -38,7 +39,7 @@ from executive.runtime import Executive
 from perception.core import PerceptionConfig
 from perception.pipeline import PerceptionPipeline
 from robot.arbiter import Arbiter
-from sim.node import SimCore, Truth, robot_state_msg, truth_to_msg
+from sim.node import SimCore, Truth, clock_tick, robot_state_msg, truth_to_msg
 from sim.world import load_world
 from skills.planning.kernels import implementation as planner_searches
 from skills.safety_rules import AUDITED_TOPICS, SafetyAuditor
@@ -88,6 +89,7 @@ class ScenarioConfig:
     pose_source: str = "slam"
     record: str | None = None
     record_camera_every: int = 0  # record every n-th camera frame (0: none; frames are 1.5 MB each)
+    foxglove: bool = True  # the recording also holds Foxglove's well-known messages (common/foxglove_channels)
     max_sim_s: float = 300.0
     realtime: bool = False
     covers: tuple[CameraCover | CameraCoverNear, ...] = ()
@@ -185,7 +187,8 @@ class ScenarioRunner:
                       for name in ("sim", "perception", "executive", "arbiter")}
         self.writer = None
         if config.record:
-            self.writer = McapRecordingWriter(config.record, metadata={
+            self.writer = McapRecordingWriter(config.record, foxglove=FoxgloveChannels() if config.foxglove else None,
+                                              metadata={
                 "mission": str(Path(config.mission).resolve()), "overrides": json.dumps(list(config.overrides)),
                 "control_period_s": repr(PERIOD_S),
                 "world": self.world.name, "seed": str(config.seed), "pose_source": config.pose_source,
@@ -197,7 +200,7 @@ class ScenarioRunner:
                 node.taps.append(self._record)
         self.exec_out = ExecutivePublisher(self.nodes["executive"])
         self._camera_pub = self.nodes["sim"].publisher("camera/rgbd")
-        for topic in ("sim/truth", "robot/state", "log", "cmd/estop"):
+        for topic in ("sim/truth", "robot/state", "log", "cmd/estop", "clock"):
             self.nodes["sim"].publisher(topic)
         if config.publish:  # `sk8o mission` reaches a sim as it reaches `sk8o run`
             self.nodes["executive"].subscribe("executive/command", self._on_command)
@@ -224,6 +227,26 @@ class ScenarioRunner:
             self.auditor.offer(topic, msg, self.clock.now_ns())
         if to_executive:
             self.collector.offer(Received(topic, msg, stamp_ns, seq, node))
+
+    def _publish_clock(self) -> None:
+        """The bus's time base for a recorder or viewer elsewhere (bus/bus_time.py), before anything
+        stamped with it."""
+        if self.cfg.publish:
+            now = self.clock.now_ns()
+            self._publish("sim", "clock", clock_tick(now, 1.0 if self.cfg.realtime else 0.0), now)
+
+    def _camera(self, frame: RgbdFrame, frame_no: int, now_ns: int) -> None:
+        """Every frame to whoever watches the bus (`sk8o view`, `sk8o record`), every n-th into the
+        recording, and the recording's Foxglove previews of the others."""
+        cfg = self.cfg
+        recorded = bool(cfg.record_camera_every) and frame_no % cfg.record_camera_every == 0
+        msg = None
+        if recorded or (cfg.publish and self._camera_pub.matching()):
+            msg = frame_to_msg(frame, source="sim")
+            self._camera_pub.publish(msg, now_ns, tapped=recorded)
+        writer = self.writer
+        if not recorded and writer is not None and writer.foxglove is not None and writer.foxglove.camera_due(now_ns):
+            writer.write_derived_only("camera/rgbd", msg or frame_to_msg(frame, source="sim"), now_ns, now_ns)
 
     def _on_contact(self, truth: Truth, contacts_before: int, violations: list[str]) -> int | None:
         """Record a contact onset; the first one fails the mission and stops the motors.
@@ -271,18 +294,19 @@ class ScenarioRunner:
         frame_no = 0
         contacts = 0
         stop_ns: int | None = None  # set by the first contact: the run ends then
+        self._publish_clock()
         for _ in range(max_steps):
             step_wall = time.perf_counter()
             frame, truth = self.sim.step(motor, PERIOD_S)
             now = truth.stamp_ns
             self.clock.set_ns(now)
+            self._publish_clock()
             t_s = now / 1e9
             frame_no += 1
             if any(c.active(t_s, truth.robot_map[:2]) for c in covers):
                 frame = RgbdFrame(np.zeros_like(frame.colour), np.zeros_like(frame.depth_mm),
                                   frame.intrinsics, frame.stamp_ns, frame.frame_index)
-            if cfg.record_camera_every and frame_no % cfg.record_camera_every == 0:
-                self._camera_pub.publish(frame_to_msg(frame, source="sim"), now)
+            self._camera(frame, frame_no, now)
             self._publish("sim", "sim/truth", truth_to_msg(truth), now)
             self._publish("sim", "robot/state", robot_state_msg(truth), now, True)
             self.history.truth_xy.append(truth.robot_map[:2])

@@ -3,13 +3,124 @@
 from __future__ import annotations
 
 import argparse
+import math
+import socket
+import sys
+from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from bus.config import BusConfig, BusConfigError
 
+if TYPE_CHECKING:
+    from bus import Bus
+
 SECURITY_HELP = ("Loopback only unless told otherwise. To reach another machine use tls/ endpoints with a "
                  "CA, this identity's certificate and key (mutual TLS); see docs/security.md.")
+
+
+PORT_PROTOCOLS = ("tcp", "udp", "tls", "quic", "ws")
+
+
+def input_error(message: str) -> NoReturn:
+    """Print a one-line input error and exit with status 2 (``SystemExit("text")`` would exit 1)."""
+    print(message, file=sys.stderr)
+    raise SystemExit(2)
+
+
+def port(text: str) -> int:
+    """argparse type for a TCP/UDP port: an integer 0..65535 (0 lets the OS pick)."""
+    try:
+        value = int(text, 10)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"port must be a whole number 0..65535, got {text!r}") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"port must be 0..65535, got {value}")
+    return value
+
+
+def _number(text: str, expected: str, ok: Callable[[float], bool]) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and ok(value)):
+        raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}")
+    return value
+
+
+def seconds(text: str) -> float:
+    """argparse type for a duration in seconds: a finite number >= 0."""
+    return _number(text, "a finite number of seconds >= 0", lambda v: v >= 0)
+
+
+def positive_seconds(text: str) -> float:
+    """argparse type for a time limit or period in seconds: a finite number > 0."""
+    return _number(text, "a finite number of seconds > 0", lambda v: v > 0)
+
+
+def positive_number(text: str) -> float:
+    """argparse type for a rate or speed factor: a finite number > 0."""
+    return _number(text, "a finite number > 0", lambda v: v > 0)
+
+
+def _whole(text: str, minimum: int) -> int:
+    try:
+        value = int(text, 10)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= {minimum}, got {text!r}") from None
+    if value < minimum:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= {minimum}, got {value}")
+    return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type for a count: a whole number >= 1."""
+    return _whole(text, 1)
+
+
+def non_negative_int(text: str) -> int:
+    """argparse type for a count where 0 means none: a whole number >= 0."""
+    return _whole(text, 0)
+
+
+def endpoint(text: str) -> str:
+    """argparse type for a Zenoh endpoint PROTO/HOST:PORT; the port is checked like :func:`port`.
+
+    Zenoh itself only says "invalid port value" when the session opens, or nothing at all for a
+    connect endpoint, so a typo is caught here, before anything starts.
+    """
+    proto, sep, rest = text.partition("/")
+    if not sep or not proto or not rest:
+        raise argparse.ArgumentTypeError(f"endpoint must look like tcp/127.0.0.1:7447, got {text!r}")
+    if proto not in PORT_PROTOCOLS:
+        return text
+    address = rest.split("#", 1)[0].split("?", 1)[0]
+    host, colon, port_text = address.rpartition(":")
+    if not colon or not host:
+        raise argparse.ArgumentTypeError(f"endpoint {text!r} needs a port: {proto}/HOST:PORT")
+    try:
+        port(port_text)
+    except argparse.ArgumentTypeError as exc:
+        raise argparse.ArgumentTypeError(f"endpoint {text!r}: {exc}") from None
+    return text
+
+
+def lcm_url(text: str) -> str:
+    """argparse type for an LCM URL; a udpm:// port is checked like :func:`port`.
+
+    liblcm prints its own "Bad multicast port" line and fails later with a vaguer message.
+    """
+    provider, sep, rest = text.partition("://")
+    if not sep or not provider:
+        raise argparse.ArgumentTypeError(f"LCM URL must look like udpm://239.255.76.67:7667?ttl=0, got {text!r}")
+    address = rest.split("?", 1)[0]
+    if provider == "udpm" and ":" in address:
+        try:
+            port(address.rpartition(":")[2])
+        except argparse.ArgumentTypeError as exc:
+            raise argparse.ArgumentTypeError(f"LCM URL {text!r}: {exc}") from None
+    return text
 
 
 def add_bus_arguments(parser: argparse.ArgumentParser) -> None:
@@ -17,9 +128,9 @@ def add_bus_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--robot", default=None, help="robot name in the keys sk8o/<robot>/... (default sk8o)")
     g.add_argument("--mode", choices=["peer", "client", "router"], default=None,
                    help="Zenoh mode (default peer: the sk8o processes of this machine, on 127.0.0.1 only)")
-    g.add_argument("--connect", action="append", default=None, metavar="ENDPOINT",
+    g.add_argument("--connect", action="append", type=endpoint, default=None, metavar="ENDPOINT",
                    help="endpoint to connect to, e.g. tls/192.168.1.10:7447 (repeatable)")
-    g.add_argument("--listen", action="append", default=None, metavar="ENDPOINT",
+    g.add_argument("--listen", action="append", type=endpoint, default=None, metavar="ENDPOINT",
                    help="endpoint to listen on (repeatable; default tcp/127.0.0.1:0 for a peer); "
                    "anything but loopback should be tls/")
     g.add_argument("--no-scouting", action="store_true",
@@ -60,16 +171,18 @@ def bus_config_data(args: argparse.Namespace) -> tuple[dict[str, Any], Path | No
 
         path: Path = args.bus_config
         if not path.is_file():
-            raise SystemExit(f"{path}: no such bus config file")
+            input_error(f"{path}: no such bus config file")
         try:
             doc = yaml.safe_load(path.read_text()) or {}
+        except (OSError, UnicodeDecodeError) as exc:
+            input_error(f"{path}: cannot read the bus config: {exc}")
         except yaml.YAMLError as exc:
             mark = getattr(exc, "problem_mark", None)
             where = f":{mark.line + 1}:{mark.column + 1}" if mark else ""
-            raise SystemExit(f"{path}{where}: not YAML: {getattr(exc, 'problem', exc)}") from None
+            input_error(f"{path}{where}: not YAML: {getattr(exc, 'problem', None) or exc}")
         section = doc.get("bus", doc) if isinstance(doc, dict) else None
         if not isinstance(section, dict):
-            raise SystemExit(f"{path}: expected a mapping (a 'bus' section), got {type(section).__name__}")
+            input_error(f"{path}: expected a mapping (a 'bus' section), got {type(section).__name__}")
         data = dict(section)
         base_dir = path.parent
     for key in ("robot", "mode"):
@@ -105,4 +218,47 @@ def bus_config_from_data(data: dict[str, Any], base_dir: Path | None = None) -> 
     try:
         return BusConfig.from_dict(data, base_dir)
     except (BusConfigError, TypeError) as exc:
-        raise SystemExit(f"bus config: {exc}") from None
+        input_error(f"bus config: {exc}")
+
+
+def _proto_host_port(ep: str) -> tuple[str, str, str]:
+    proto, _, rest = ep.partition("/")
+    host, _, port_text = rest.split("#", 1)[0].split("?", 1)[0].rpartition(":")
+    return proto, host.strip("[]"), port_text
+
+
+def _addresses(host: str) -> set[str]:
+    try:
+        return {host} | {str(info[4][0]) for info in socket.getaddrinfo(host, None)}
+    except OSError:
+        return {host}
+
+
+def unreached(endpoints: Iterable[str], link_destinations: Iterable[str]) -> list[str]:
+    """The endpoints no link goes to (same protocol and port, host equal or resolving to the link's)."""
+    links = [_proto_host_port(d) for d in link_destinations]
+    missing = []
+    for ep in endpoints:
+        proto, host, port_text = _proto_host_port(ep)
+        hosts = _addresses(host)
+        if not any(lp == proto and lport == port_text and lhost in hosts for lp, lhost, lport in links):
+            missing.append(ep)
+    return missing
+
+
+def unreached_connect_endpoints(bus: "Bus") -> list[str]:
+    """The ``connect`` endpoints this session has no link to now.
+
+    Zenoh opens a peer session even when nothing listens at its connect endpoints (it keeps
+    retrying), so a mistyped endpoint would otherwise look like an empty bus.
+    """
+    return unreached(bus.config.connect, (str(link.dst) for link in bus.session.info.links()))
+
+
+def describe_bus(bus: "Bus") -> str:
+    """Where a session looks for messages, for a message to a person ("connect tcp/...", ...)."""
+    c = bus.config
+    parts = [f"{what} {', '.join(eps)}" for what, eps in (("connect", c.connect), ("listen", c.listen)) if eps]
+    if not parts:
+        parts.append("the local peers" if c.uses_rendezvous() else f"{c.mode} mode, no endpoints")
+    return f"robot {c.robot}, " + "; ".join(parts)

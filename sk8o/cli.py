@@ -16,12 +16,22 @@ import importlib
 import logging
 import pkgutil
 import sys
+from typing import NoReturn
 
 import sk8o.commands as commands_pkg
 
 
+class OneLineErrorParser(argparse.ArgumentParser):
+    """Command-line misuse is one line and exit status 2, not argparse's usage block: the line names
+    the command and where its options are explained. Subcommands inherit the class."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"{self.prog}: error: {message} (see '{self.prog} --help')", file=sys.stderr)
+        sys.exit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineErrorParser(
         prog="sk8o",
         description="Autonomy stack and mission executive of the SK8O wheel-legged robot.",
         epilog="Run 'sk8o COMMAND --help' for a command's options. Bus options (--connect, --listen, "

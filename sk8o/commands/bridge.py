@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from sk8o.busargs import add_bus_arguments, bus_config_from_args
+from sk8o.busargs import add_bus_arguments, bus_config_from_args, lcm_url
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,7 +17,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "robot/state. Sends zero by itself when cmd/motors is silent for 0.3 s or the arbiter or "
         "executive goes away. Settings come from the robot config; options here override it.")
     p.add_argument("--config", type=Path, default=None, help="robot config YAML (lcm, scale, bridge sections)")
-    p.add_argument("--lcm-url", default=None, help="LCM URL (default udpm://239.255.76.67:7667?ttl=0)")
+    p.add_argument("--lcm-url", type=lcm_url, default=None, help="LCM URL (default udpm://239.255.76.67:7667?ttl=0)")
     p.add_argument("--record", type=Path, default=None, metavar="MCAP",
                    help="record the raw LCM bytes crossing the link into this MCAP file")
     add_bus_arguments(p)

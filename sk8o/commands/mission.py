@@ -13,7 +13,7 @@ import threading
 import time
 import uuid
 
-from sk8o.busargs import add_bus_arguments, bus_config_from_args
+from sk8o.busargs import add_bus_arguments, bus_config_from_args, positive_seconds
 from skills.goal_range import GOAL_LIMIT_M, goal_problem
 
 ACTIONS = ("start", "pause", "resume", "abort", "goal", "status")
@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("coords", nargs="*", type=float, metavar="X Y",
                    help=f"for goal: map-frame x y in metres, finite, |x|, |y| <= {GOAL_LIMIT_M:g}")
     p.add_argument("--reason", default="", help="why (shown in the mission status and the recording)")
-    p.add_argument("--timeout", type=float, default=5.0, metavar="S",
+    p.add_argument("--timeout", type=positive_seconds, default=5.0, metavar="S",
                    help="how long to wait for the executive (default 5 s)")
     add_bus_arguments(p)
     p.set_defaults(func=run)

@@ -6,7 +6,15 @@ import argparse
 import sys
 from pathlib import Path
 
-from sk8o.busargs import add_bus_arguments, bus_config_from_args
+from sk8o.busargs import (
+    add_bus_arguments,
+    bus_config_from_args,
+    input_error,
+    lcm_url,
+    positive_int,
+    positive_number,
+    positive_seconds,
+)
 
 NODES = {
     "executive": "tick a mission tree at 15 Hz (inputs: pose, tracking, grid; output: cmd/auto)",
@@ -35,13 +43,13 @@ def register(sub: argparse._SubParsersAction) -> None:
             k.add_argument("mission", help="mission YAML file")
             k.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                            help="override a mission parameter, e.g. --set goal.x=4.0")
-            k.add_argument("--rate", type=float, default=15.0, help="tick rate in Hz (default 15)")
+            k.add_argument("--rate", type=positive_number, default=15.0, help="tick rate in Hz (default 15)")
         elif name == "perception":
             k.add_argument("--pose-topic", choices=["slam/pose", "sim/truth"], default="slam/pose",
                            help="where map-frame poses come from (default slam/pose)")
-            k.add_argument("--integrate-every", type=int, default=1, metavar="N",
+            k.add_argument("--integrate-every", type=positive_int, default=1, metavar="N",
                            help="integrate every N-th frame (default 1)")
-            k.add_argument("--grid-period", type=float, default=1.5, metavar="S",
+            k.add_argument("--grid-period", type=positive_seconds, default=1.5, metavar="S",
                            help="publish map/grid every S seconds (default 1.5)")
         elif name in ("camera", "arbiter"):
             k.add_argument("--config", type=Path, default=None, metavar="ROBOT_YAML",
@@ -51,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             k.add_argument("--backend", default="orb", help="tracker backend: orb (default) or orbslam3")
         elif name == "bridge":
             k.add_argument("--config", type=Path, default=None, help="robot config YAML (lcm, scale sections)")
-            k.add_argument("--lcm-url", default=None, help="LCM URL (default udpm://239.255.76.67:7667?ttl=0)")
+            k.add_argument("--lcm-url", type=lcm_url, default=None, help="LCM URL (default udpm://239.255.76.67:7667?ttl=0)")
             k.add_argument("--record", type=Path, default=None, metavar="MCAP", help="record the raw LCM link")
         elif name == "sim":
             k.add_argument("--world", default="lab", help="world name or YAML file (default lab)")
@@ -64,7 +72,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                            help="where the motor references come from: cmd/motors on the bus (default), or "
                            "the LCM motion_ref_t the bridge sends, as SK8O's motor controller receives them "
                            "(then robot_state_t goes back over LCM)")
-            k.add_argument("--lcm-url", default=None, metavar="URL",
+            k.add_argument("--lcm-url", type=lcm_url, default=None, metavar="URL",
                            help="LCM URL for --motor-link lcm (default udpm://239.255.76.67:7667?ttl=0)")
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
 
@@ -75,7 +83,7 @@ def _clock(args: argparse.Namespace):
 
     offset = getattr(args, "clock_offset", 0.0)
     if not math.isfinite(offset):
-        raise SystemExit(f"sk8o node {args.node}: --clock-offset must be a finite number of seconds")
+        input_error(f"sk8o node {args.node}: --clock-offset must be a finite number of seconds")
     if offset == 0.0:
         return None
     from common.clock import OffsetWallClock
@@ -124,7 +132,7 @@ def _robot_config(args: argparse.Namespace):
     try:
         return load_robot_config(args.config)
     except (RobotConfigError, OSError) as exc:
-        raise SystemExit(f"sk8o node {args.node}: {exc}") from None
+        input_error(f"sk8o node {args.node}: {exc}")
 
 
 def _node_bus(args: argparse.Namespace, config):
@@ -197,6 +205,13 @@ def _run_sim(args: argparse.Namespace) -> int:
         print("sk8o node sim: --clock-offset needs real time (a lockstep sim runs its own simulated clock)",
               file=sys.stderr)
         return 2
+    from sim.world import WorldError, load_world
+
+    try:
+        world = load_world(args.world)  # before the bus or LCM opens: a wrong world is an input error
+    except WorldError as exc:
+        print(f"sk8o node sim: {exc}", file=sys.stderr)
+        return 2
     board = None
     if args.motor_link == "lcm" and args.lockstep:
         print("sk8o node sim: --motor-link lcm needs real time (a lockstep sim waits for cmd/motors on the bus)",
@@ -211,5 +226,5 @@ def _run_sim(args: argparse.Namespace) -> int:
         except MotorBoardError as exc:
             print(f"sk8o node sim: {exc}", file=sys.stderr)
             return 2
-    return serve(args.world, Bus(bus_config_from_args(args)), mode="lockstep" if args.lockstep else "realtime",
+    return serve(world, Bus(bus_config_from_args(args)), mode="lockstep" if args.lockstep else "realtime",
                  seed=args.seed, width=args.width, height=args.height, clock=clock, motor_board=board)

@@ -6,6 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from sk8o.busargs import positive_int, positive_number
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -17,14 +19,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", type=Path, default=Path("run.png"), help="PNG to write (default run.png)")
     p.add_argument("--video", type=Path, default=None, metavar="OUT.mp4",
                    help="also write the run as it unfolded as an MP4 video")
-    p.add_argument("--video-speed", type=float, default=4.0, metavar="X",
+    p.add_argument("--video-speed", type=positive_number, default=4.0, metavar="X",
                    help="video playback speed in x real time (default 4)")
     p.add_argument("--costmap-at", type=float, default=None, metavar="T",
                    help="instead: the navigation picture at T seconds into the recording (seen-free, unknown, "
                         "inflation, inferred walls, unseen shadows, the path and the free distance ahead)")
-    p.add_argument("--window", type=float, default=6.0, metavar="M",
+    p.add_argument("--window", type=positive_number, default=6.0, metavar="M",
                    help="with --costmap-at: side of the square around the robot in metres (default 6)")
-    p.add_argument("--max-side", type=int, default=1400, metavar="PX",
+    p.add_argument("--max-side", type=positive_int, default=1400, metavar="PX",
                    help="longest side of the map in pixels (default 1400; at most 120 px per metre)")
     p.set_defaults(func=run)
 
@@ -32,9 +34,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from common.recording import RecordingError
     from debug.plot import NothingToPlotError, plot_recording, video_recording
+    from sk8o.commands._inputs import recording_problem
 
-    if args.video_speed <= 0:
-        print("sk8o plot: --video-speed must be positive", file=sys.stderr)
+    problem = recording_problem(args.file)
+    if problem is not None:
+        print(f"sk8o plot: {problem}", file=sys.stderr)
         return 2
     if args.costmap_at is not None:
         return _costmap(args)

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from sk8o.busargs import add_bus_arguments, bus_config_from_args
+from sk8o.busargs import add_bus_arguments, bus_config_from_args, positive_int, positive_seconds
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,15 +17,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         "render simulator frames into a RealSense recording instead (no bus).")
     p.add_argument("--recording", type=Path, default=None, help="play this .db3/.bag instead of the camera")
     p.add_argument("--serial", default=None, help="camera serial number (default: the first camera)")
-    p.add_argument("--width", type=int, default=640)
-    p.add_argument("--height", type=int, default=480)
-    p.add_argument("--fps", type=int, default=15)
-    p.add_argument("--timeout", type=float, default=1.0, metavar="S", help="camera lost after S s without frames")
+    p.add_argument("--width", type=positive_int, default=640)
+    p.add_argument("--height", type=positive_int, default=480)
+    p.add_argument("--fps", type=positive_int, default=15)
+    p.add_argument("--timeout", type=positive_seconds, default=1.0, metavar="S",
+                   help="camera lost after S s without frames")
     p.add_argument("--allow-usb2", action="store_true", help="do not refuse a USB 2 link (reduced modes only)")
     p.add_argument("--write-sim", type=Path, default=None, metavar="DB3",
                    help="render N simulator frames of --world into this RealSense recording and exit")
     p.add_argument("--world", default="lab", help="simulator world for --write-sim")
-    p.add_argument("--frames", type=int, default=30, help="number of frames for --write-sim")
+    p.add_argument("--frames", type=positive_int, default=30, help="number of frames for --write-sim")
     add_bus_arguments(p)
     p.set_defaults(func=run)
 
@@ -35,17 +36,25 @@ def run(args: argparse.Namespace) -> int:
 
     if args.write_sim:
         return _write_sim(args)
+    if args.recording is not None and not args.recording.is_file():  # before a session opens
+        print(f"sk8o realsense: {args.recording}: no such RealSense recording", file=sys.stderr)
+        return 2
+    from bus.node import Bus
+
     try:
         settings = RealSenseSettings(width=args.width, height=args.height, fps=args.fps, serial=args.serial,
                                      recording=args.recording, timeout_s=args.timeout,
                                      require_usb3=not args.allow_usb2)
-        from bus.node import Bus
-
-        node = RealSenseNode(Bus(bus_config_from_args(args)), settings=settings)
     except RealSenseError as exc:
         print(f"sk8o realsense: {exc}", file=sys.stderr)
         return 2
-    bus = node.bus
+    bus = Bus(bus_config_from_args(args))
+    try:
+        node = RealSenseNode(bus, settings=settings)
+    except RealSenseError as exc:
+        bus.close()
+        print(f"sk8o realsense: {exc}", file=sys.stderr)
+        return 2
     try:
         node.spin()
     finally:
@@ -59,12 +68,21 @@ def _write_sim(args: argparse.Namespace) -> int:
     from robot.realsense_recording import write_recording
     from sim.render import Renderer
     from sim.render_view import camera_pose_at
-    from sim.world import load_world
+    from sim.world import WorldError, load_world
 
-    renderer = Renderer(load_world(args.world), D455_640x480.scaled(args.width, args.height), seed=0)
+    try:
+        world = load_world(args.world)
+    except WorldError as exc:
+        print(f"sk8o realsense --write-sim: {exc}", file=sys.stderr)
+        return 2
+    renderer = Renderer(world, D455_640x480.scaled(args.width, args.height), seed=0)
     x, y, yaw = renderer.world.start_pose
     step_rad = 0.5 / args.fps  # 0.5 rad/s turn
     frames = (renderer.render(camera_pose_at(x, y, yaw + i * step_rad), stamp_ns=i) for i in range(args.frames))
-    n = write_recording(args.write_sim, frames, fps=args.fps)
+    try:
+        n = write_recording(args.write_sim, frames, fps=args.fps)
+    except OSError as exc:
+        print(f"sk8o realsense --write-sim: cannot write {args.write_sim}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     print(f"wrote {n} frames of '{args.world}' to {args.write_sim}")
     return 0

@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from sk8o.busargs import add_bus_arguments, bus_config_from_args
+from sk8o.busargs import add_bus_arguments, bus_config_from_args, positive_int, positive_seconds
 from sk8o.status import StatusLine
 
 
@@ -16,14 +16,19 @@ def register(sub: argparse._SubParsersAction) -> None:
         "record",
         help="record the bus to an MCAP file (or --recover a crashed recording)",
         description="Record every sk8o/<robot>/** message, bytes unchanged, into MCAP with protobuf "
-        "schemas (opens in Foxglove). Chunks are flushed every 0.5 s, so a crash loses at most that. "
-        "Stop with Ctrl-C.",
+        "schemas, next to the Foxglove channels derived from them (transforms, poses, markers, "
+        "camera images at 5 Hz colour and 1 Hz depth, the tree as text), so the file opens in Foxglove "
+        "as it is. Log times follow the "
+        "bus's `clock` when a simulation or replay publishes one. Chunks are flushed every 0.5 s, so a "
+        "crash loses at most that. Stop with Ctrl-C.",
     )
     p.add_argument("-o", "--output", type=Path, help="MCAP file to write (default runs/<time>.mcap)")
     p.add_argument("--topics", nargs="+", metavar="PATTERN",
                    help="only these topics (glob patterns, e.g. 'slam/*' 'cmd/*')")
-    p.add_argument("--duration", type=float, default=None, metavar="S", help="stop after S seconds")
-    p.add_argument("--max-messages", type=int, default=None, metavar="N", help="stop after N messages")
+    p.add_argument("--duration", type=positive_seconds, default=None, metavar="S", help="stop after S seconds")
+    p.add_argument("--max-messages", type=positive_int, default=None, metavar="N", help="stop after N messages")
+    p.add_argument("--raw-only", action="store_true",
+                   help="record the bus messages only, without the derived Foxglove channels")
     p.add_argument("--recover", type=Path, metavar="BROKEN", default=None,
                    help="rewrite a recording cut off by a crash into a valid MCAP (-o FIXED)")
     add_bus_arguments(p)
@@ -40,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     node = Node("recorder", Bus(bus_config_from_args(args)))
     line = StatusLine()
     rec = run_recorder(node, out, args.topics, status=line.update, duration_s=args.duration,
-                       max_messages=args.max_messages)
+                       max_messages=args.max_messages, foxglove=not args.raw_only)
     node.close()
     line.done(f"{rec.status()} -> {out}")
     return 0
@@ -48,9 +53,16 @@ def run(args: argparse.Namespace) -> int:
 
 def _recover(args: argparse.Namespace) -> int:
     from common.recording import RecordingError, recover
+    from sk8o.commands._inputs import recording_problem
 
     if args.output is None:
         print("sk8o record --recover BROKEN.mcap needs -o FIXED.mcap", file=sys.stderr)
+        return 2
+    problem = recording_problem(args.recover)  # else a text file "recovers" into an empty recording
+    if args.output.resolve() == args.recover.resolve():
+        problem = "write the recovered recording to a new file, not over the broken one"
+    if problem is not None:
+        print(f"sk8o record --recover: {problem}", file=sys.stderr)
         return 2
     try:
         counts = recover(args.recover, args.output)

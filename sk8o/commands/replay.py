@@ -7,7 +7,7 @@ import sys
 import threading
 from pathlib import Path
 
-from sk8o.busargs import add_bus_arguments, bus_config_from_args
+from sk8o.busargs import add_bus_arguments, bus_config_from_args, positive_seconds, seconds
 
 KEYS_HELP = "keys: space pause/resume, s step one message (paused), q quit"
 
@@ -21,12 +21,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("file", type=Path, help="MCAP recording")
     p.add_argument("--rate", type=float, default=1.0, help="playback speed (default 1.0 = real time)")
     p.add_argument("--loop", action="store_true", help="start again at the end, until Ctrl-C")
-    p.add_argument("--start-offset", type=float, default=0.0, metavar="S", help="skip the first S seconds")
-    p.add_argument("--duration", type=float, default=None, metavar="S", help="play only S seconds")
+    p.add_argument("--start-offset", type=seconds, default=0.0, metavar="S", help="skip the first S seconds")
+    p.add_argument("--duration", type=positive_seconds, default=None, metavar="S", help="play only S seconds")
     p.add_argument("--topics", nargs="+", metavar="PATTERN", default=(), help="only these topics (globs)")
     p.add_argument("--exclude", nargs="+", metavar="PATTERN", default=(), help="leave out these topics (globs)")
     p.add_argument("--start-paused", action="store_true", help="wait for space (or s to step) before playing")
-    p.add_argument("--wait", type=float, default=10.0, metavar="S",
+    p.add_argument("--wait", type=seconds, default=10.0, metavar="S",
                    help="wait up to S seconds for a subscriber before the first message (default 10)")
     p.add_argument("--no-wait", action="store_true", help="start at once, even with nobody listening")
     add_bus_arguments(p)
@@ -65,13 +65,15 @@ def run(args: argparse.Namespace) -> int:
     from bus.node import install_signal_handlers
     from bus.replay import Replayer, ReplayError, ReplayOptions
     from common.clock import ReplayClock
+    from sk8o.commands._inputs import recording_problem
 
     options = ReplayOptions(rate=args.rate, loop=args.loop, start_offset_s=args.start_offset,
                             duration_s=args.duration, topics=args.topics, exclude=args.exclude,
                             start_paused=args.start_paused,
                             wait_for_subscribers_s=None if args.no_wait else args.wait)
-    if not args.file.exists():  # before opening a session: nothing to replay
-        print(f"sk8o replay: {args.file}: no such recording", file=sys.stderr)
+    problem = recording_problem(args.file)  # before opening a session: nothing to replay
+    if problem is not None:
+        print(f"sk8o replay: {problem}", file=sys.stderr)
         return 2
     node = Node("replay", Bus(bus_config_from_args(args)), clock=ReplayClock())
     done = threading.Event()

@@ -29,7 +29,12 @@ def run(args: argparse.Namespace) -> int:
     from common.recording import RecordingError
     from debug.rerun import format_report, rerun_recording
     from executive.mission import MissionErrors
+    from sk8o.commands._inputs import recording_problem
 
+    problem = recording_problem(args.file)
+    if problem is not None:
+        print(f"sk8o rerun: {problem}", file=sys.stderr)
+        return 2
     try:
         report = rerun_recording(args.file, args.mission, args.overrides)
     except MissionErrors as exc:

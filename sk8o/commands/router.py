@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from sk8o.busargs import endpoint
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -19,10 +21,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         "  sk8o router --listen tls/0.0.0.0:7447 --tls-root-ca ca.pem --tls-cert router.pem \\\n"
         "      --tls-key router-key.pem --access-control deploy/secure/acl.json5\n"
         "docs/security.md has the steps, the certificates (deploy/secure/make_certs.py) and the policy.")
-    p.add_argument("--listen", action="append", default=None, metavar="ENDPOINT",
+    p.add_argument("--listen", action="append", type=endpoint, default=None, metavar="ENDPOINT",
                    help="endpoint to listen on (repeatable; default tcp/127.0.0.1:7447); a plain tcp/ "
                    "endpoint beyond loopback lets anyone on the network use the bus")
-    p.add_argument("--connect", action="append", default=None, metavar="ENDPOINT",
+    p.add_argument("--connect", action="append", type=endpoint, default=None, metavar="ENDPOINT",
                    help="another router to peer with (repeatable)")
     p.add_argument("--scouting", action="store_true", help="also answer multicast scouting on the LAN")
     p.add_argument("--bus-config", type=Path, default=None, metavar="FILE",
@@ -37,11 +39,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from robot.router import run_router
-    from sk8o.busargs import bus_config_data, bus_config_from_data
+    from sk8o.busargs import bus_config_data, bus_config_from_data, input_error
 
     data, base_dir = bus_config_data(args)
     if data.get("mode", "router") != "router":
-        raise SystemExit(f"sk8o router: the bus config says mode {data['mode']}; a router's is 'router'")
+        input_error(f"sk8o router: the bus config says mode {data['mode']}; a router's is 'router'")
     data["mode"] = "router"
     for key in ("multicast_scouting", "gossip_scouting"):  # off unless asked: a router has no peers to meet
         data[key] = True if args.scouting else data.get(key, False)

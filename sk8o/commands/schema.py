@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
     if args.check:
         try:
             current = Path(args.check).read_text(encoding="utf-8")
-        except OSError as exc:
+        except (OSError, UnicodeDecodeError) as exc:
             print(f"sk8o schema: cannot read {args.check}: {exc}", file=sys.stderr)
             return 2
         if current != text:

@@ -30,7 +30,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         mission = load_mission(args.file, args.overrides)
     except MissionErrors as errors:
-        print(errors, file=sys.stderr)
+        # One error (a missing or unreadable file, say) is one line; several end with their count.
+        print(errors.errors[0] if len(errors.errors) == 1 else errors, file=sys.stderr)
         return 2
     sys.stdout.write(render_tree(mission, show_lines=args.lines))
     dot_text = to_dot(mission)

@@ -9,7 +9,7 @@ import sys
 import time
 from pathlib import Path
 
-from sk8o.busargs import add_bus_arguments, bus_config_from_args
+from sk8o.busargs import add_bus_arguments, bus_config_from_args, non_negative_int, positive_seconds
 
 
 def _cover(text: str):
@@ -58,8 +58,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--record", type=Path, default=None, metavar="FILE",
                    help="recording to write (default runs/<time>-<mission>[-<world>].mcap, never an existing file)")
     p.add_argument("--no-record", action="store_true", help="do not record")
-    p.add_argument("--record-camera-every", type=int, default=15, metavar="N",
+    p.add_argument("--record-camera-every", type=non_negative_int, default=15, metavar="N",
                    help="record every N-th camera frame (default 15: 1 Hz; 0: none; 1: all, 1.5 MB each)")
+    p.add_argument("--raw-only", action="store_true",
+                   help="record sk8o's messages only, without the Foxglove channels derived from them "
+                   "(transforms, poses, markers, camera images, the tree as text)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a mission parameter, e.g. --set goal.x=4.0 (repeatable)")
     p.add_argument("--pose-source", choices=["slam", "truth"], default="slam",
@@ -70,7 +73,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cover-camera", type=_cover, action="append", default=[], metavar="START:DURATION",
                    help="cover the lens from START for DURATION seconds of sim time, or X,Y,R:DURATION from when "
                         "the robot first comes within R m of the map point (X, Y) (repeatable)")
-    p.add_argument("--max-time", type=float, default=300.0, metavar="S",
+    p.add_argument("--max-time", type=positive_seconds, default=300.0, metavar="S",
                    help="sim time limit (default 300 s; with --processes: wall time from launch, start-up included)")
     p.add_argument("--processes", action="store_true",
                    help="the robot's own topology: every node in its own process (camera/simulator, SLAM, "
@@ -128,7 +131,8 @@ def run(args: argparse.Namespace) -> int:
                          seed=args.seed, width=args.resolution[0], height=args.resolution[1],
                          pose_source=args.pose_source, record=str(record) if record else None,
                          record_camera_every=args.record_camera_every if record else 0,
-                         max_sim_s=args.max_time, realtime=args.realtime, covers=tuple(args.cover_camera),
+                         foxglove=not args.raw_only, max_sim_s=args.max_time, realtime=args.realtime,
+                         covers=tuple(args.cover_camera),
                          bus=bus_config_from_args(args))
     line = StatusLine()
     try:
@@ -257,7 +261,6 @@ def format_distributed(s) -> str:
     verdict = "SUCCEEDED" if s.success else s.result.upper()
     goal = _goal_text(s.distance_to_goal_m)
     contact = "none" if not s.contacts else f"FAILED: {s.contact_obstacle or 'an obstacle'}, {s.contacts} contacts"
-    lat = s.latency_ms
     skipped = ", ".join(f"{r} skipped {s.frames_skipped.get(r, 0)}" for r in ("slam", "perception"))
     cpu = ", ".join(f"{p.role} {p.cpu_percent:.0f}%" + (f" ({p.restarts} restarts)" if p.restarts else "")
                     for p in sorted(s.processes, key=lambda p: -p.cpu_percent))
@@ -270,11 +273,10 @@ def format_distributed(s) -> str:
         ("clearance", f"{s.min_clearance_m:.2f} m minimum to any obstacle"),
         ("contact", contact),
         ("safety", _safety_text(s.safety_violations)),
-        ("frame->motor", f"p50 {lat['p50']:.1f} ms, p99 {lat['p99']:.1f} ms, max {lat['max']:.1f} ms "
-                         f"over {s.latency_samples} frames"),
+        ("frame->motor", _latency_text(s.latency_ms, s.latency_samples)),
         ("frames", f"{s.frames_published} published; {skipped} ({s.dropped_percent:.1f} % dropped)"),
         ("tick overruns", str(s.tick_overruns)),
-        ("start-up", f"first motor command {s.first_command_s:.1f} s, first move {s.startup_s:.1f} s after launch"),
+        ("start-up", _startup_text(s.first_command_s, s.startup_s)),
         ("CPU", cpu),
         ("recording", s.recording),
         ("logs", s.logs),
@@ -284,6 +286,21 @@ def format_distributed(s) -> str:
 
 def _goal_text(distance_m: float) -> str:
     return f"ends {distance_m:.2f} m from the goal" if math.isfinite(distance_m) else "no goal"
+
+
+def _latency_text(lat: dict[str, float], samples: int) -> str:
+    if not samples:
+        return "no camera frame reached the motors"
+    return f"p50 {lat['p50']:.1f} ms, p99 {lat['p99']:.1f} ms, max {lat['max']:.1f} ms over {samples} frames"
+
+
+def _startup_text(first_command_s: float, startup_s: float) -> str:
+    """Launch to the first motor command and to the first move; either may never have happened (nan)."""
+    if not math.isfinite(first_command_s):
+        return "no motor command"
+    if not math.isfinite(startup_s):
+        return f"first motor command {first_command_s:.1f} s after launch, never moved"
+    return f"first motor command {first_command_s:.1f} s, first move {startup_s:.1f} s after launch"
 
 
 def _safety_text(violations: list[str]) -> str:

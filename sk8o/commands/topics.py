@@ -8,8 +8,22 @@ import sys
 import threading
 import time
 from collections import defaultdict
+from typing import TYPE_CHECKING
 
-from sk8o.busargs import add_bus_arguments, bus_config_from_args
+from sk8o.busargs import (
+    add_bus_arguments,
+    bus_config_from_args,
+    describe_bus,
+    positive_int,
+    seconds,
+    unreached_connect_endpoints,
+)
+
+if TYPE_CHECKING:
+    from bus import Node
+
+EXIT_HELP = ("Exit status: 0 done; 1 nothing arrived within --timeout; 2 usage error, or a --connect "
+             "endpoint that nothing answers at.")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,19 +31,22 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description="Listen for a while and list every sk8o topic seen, its type, count "
                        "and rate (and messages whose declared type is not the topic's), the nodes that "
                        "are alive (liveliness tokens), and each node's diagnostics: messages received "
-                       "and dropped by reason, callback errors, overruns, clock skew and warnings.")
-    p.add_argument("--duration", type=float, default=2.0, metavar="S", help="listen for S seconds (default 2)")
+                       "and dropped by reason, callback errors, overruns, clock skew and warnings. "
+                       "Exit status: 0 done; 2 usage error, or a --connect endpoint that nothing answered "
+                       "at within the listening time (nothing listens there).")
+    p.add_argument("--duration", type=seconds, default=2.0, metavar="S", help="listen for S seconds (default 2)")
     p.add_argument("--all", action="store_true", help="also list registry topics not seen")
     add_bus_arguments(p)
     p.set_defaults(func=run_topics)
 
     e = sub.add_parser("echo", help="print decoded messages of a topic",
                        description="Print every message of TOPIC (e.g. slam/pose) decoded through the "
-                       "registry. Large byte fields are summarised.")
+                       "registry. Large byte fields are summarised. " + EXIT_HELP)
     e.add_argument("topic", help="topic name, e.g. slam/pose or executive/status")
-    e.add_argument("-n", "--count", type=int, default=None, help="stop after N messages")
+    e.add_argument("-n", "--count", type=positive_int, default=None, help="stop after N messages")
     e.add_argument("--json", action="store_true", help="one JSON object per line")
-    e.add_argument("--timeout", type=float, default=None, metavar="S", help="give up after S seconds")
+    e.add_argument("--timeout", type=seconds, default=None, metavar="S",
+                   help="give up after S seconds (exit status 1 and a message if nothing arrived)")
     add_bus_arguments(e)
     e.set_defaults(func=run_echo)
 
@@ -77,7 +94,12 @@ def run_topics(args: argparse.Namespace) -> int:
     alive = [str(r.ok.key_expr) for r in bus.session.liveliness().get("sk8o/*/@alive/*", timeout=1.0) if r.ok]
     time.sleep(max(0.0, args.duration))
     sub.undeclare()
+    missing = unreached_connect_endpoints(bus)
     bus.close()
+    if missing:
+        print(f"sk8o topics: nothing answered at {', '.join(missing)} within {args.duration:g} s "
+              "(is a router or node listening there?)", file=sys.stderr)
+        return 2
     rows = []
     seen_names = set()
     for key in sorted(counts):
@@ -139,7 +161,10 @@ def run_echo(args: argparse.Namespace) -> int:
     except UnknownTopicError as exc:
         print(f"sk8o echo: {exc}", file=sys.stderr)
         return 2
-    node = Node("echo", Bus(bus_config_from_args(args)))
+    node = Node("echo", Bus(bus_config_from_args(args)), owns_bus=True)
+    missing = unreached_connect_endpoints(node.bus)
+    if missing and args.timeout is None:
+        print(f"sk8o echo: warning: nothing answers at {', '.join(missing)} yet (still trying)", file=sys.stderr)
     done = threading.Event()
     seen = [0]
 
@@ -162,5 +187,21 @@ def run_echo(args: argparse.Namespace) -> int:
 
     install_signal_handlers(done)
     done.wait(args.timeout)
+    if done.is_set() or seen[0]:
+        node.close()
+        return 0
+    return _nothing_arrived(node, args.topic, args.timeout)
+
+
+def _nothing_arrived(node: Node, topic_name: str, timeout_s: float) -> int:
+    """Say that the timeout passed in silence, and where we listened; 2 if an endpoint never answered."""
+    missing = unreached_connect_endpoints(node.bus)
+    where = describe_bus(node.bus)
+    key = node.bus.key(topic_name)
     node.close()
-    return 0 if seen[0] or args.count is None else 1
+    if missing:
+        print(f"sk8o echo: nothing arrived on {topic_name} within {timeout_s:g} s: nothing answers at "
+              f"{', '.join(missing)} (is a router or node listening there?)", file=sys.stderr)
+        return 2
+    print(f"sk8o echo: nothing arrived on {topic_name} ({key}) within {timeout_s:g} s ({where})", file=sys.stderr)
+    return 1

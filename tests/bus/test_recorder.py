@@ -59,11 +59,15 @@ def test_record_1000_messages_on_3_topics_decodes_back_equal_with_schemas(bus, t
         schema_names = {s.name for s in summary.schemas.values()}
         for schema, channel, _message, proto in reader.iter_decoded_messages():
             assert schema.encoding == "protobuf"
-            decoded[channel.topic].append(proto)
-    assert schema_names == {"sk8o.VelocityCommand", "sk8o.TreeSnapshot", "sk8o.OperatorCommand"}
+            decoded.setdefault(channel.topic, []).append(proto)
+    # The bus topics' schemas, and the Foxglove channels derived from the tree (text and status log).
+    assert schema_names == {"sk8o.VelocityCommand", "sk8o.TreeSnapshot", "sk8o.OperatorCommand",
+                            "sk8o.TreeText", "foxglove.Log"}
+    assert set(decoded) - set(TOPICS) == {"executive/tree_text", "executive/log"}
+    assert len(decoded["executive/tree_text"]) == len(sent["executive/tree"]), "one text per snapshot"
     for t in TOPICS:
         assert [d.SerializeToString() for d in decoded[t]] == [s.SerializeToString() for s in sent[t]], t
-    assert sum(len(v) for v in decoded.values()) == 1000
+    assert sum(len(decoded[t]) for t in TOPICS) == 1000
 
 
 def test_sigkilled_recorder_leaves_a_file_that_recover_makes_valid(bus, tmp_path):

@@ -6,8 +6,8 @@ import json
 from pathlib import Path
 
 from bus_schemas.registry import TOPICS
+from common.foxglove_channels import DERIVED_TYPES
 from debug.layout import layout_json
-from debug.view import _DERIVED, TREE_TEXT_TOPIC
 
 LAYOUT = Path(__file__).resolve().parents[2] / "docs" / "foxglove-layout.json"
 
@@ -33,8 +33,7 @@ def test_shipped_layout_is_the_generated_layout():
     assert LAYOUT.read_text() == layout_json(), "regenerate: python3 -m debug.layout docs/foxglove-layout.json"
 
 
-def test_layout_names_only_bus_topics_and_view_topics():
-    known = set(TOPICS) | {"/" + t for t in TOPICS} | {TREE_TEXT_TOPIC}
-    known |= {topic for derived in _DERIVED.values() for topic, _ in derived}
+def test_layout_names_only_bus_topics_and_their_foxglove_channels():
+    known = set(TOPICS) | set(DERIVED_TYPES)
     named = topics_named(json.loads(LAYOUT.read_text()), set())
     assert named and named <= known, named - known

@@ -147,13 +147,14 @@ def test_paths_in_a_bus_config_file_are_relative_to_it_and_the_command_line_over
     assert config.connect == ("tls/127.0.0.1:7447",)
 
 
-def test_sk8o_router_reports_a_missing_certificate_in_one_line(tmp_path):
+def test_sk8o_router_reports_a_missing_certificate_in_one_line(tmp_path, capsys):
     from sk8o.cli import main
 
-    with pytest.raises(SystemExit) as exit_:  # Python prints the message alone, no traceback
+    with pytest.raises(SystemExit) as exit_:  # the message alone, no traceback, exit 2 (an input error)
         main(["router", "--listen", free_tcp_endpoint("tls"), "--tls-root-ca", str(tmp_path / "ca.pem"),
               "--tls-cert", str(tmp_path / "r.pem"), "--tls-key", str(tmp_path / "r-key.pem")])
-    assert str(exit_.value.code) == f"bus config: tls.root_ca: no such file {tmp_path / 'ca.pem'}"
+    assert exit_.value.code == 2
+    assert capsys.readouterr().err.strip() == f"bus config: tls.root_ca: no such file {tmp_path / 'ca.pem'}"
 
 
 def test_sk8o_router_reports_a_certificate_zenoh_cannot_read_in_one_line(pki, tmp_path, capsys):
