@@ -6,7 +6,8 @@ parse it on arrival; the difference is sk8o's layer: the envelope (stamp, sequen
 attachment), registry lookup, error counting and the typed callback. The depth-frame cases use
 camera/rgbd, a latest-value topic whose publisher drops rather than blocks when a reader falls behind,
 so a burst at full speed may deliver fewer frames than were sent.
-Run: python3 benchmarks/bus_latency.py [--count N]
+The pose figure is the median over alternating raw / sk8o rounds (--rounds, default 3).
+Run: python3 benchmarks/bus_latency.py [--count N] [--rounds N]
 """
 
 from __future__ import annotations
@@ -144,15 +145,27 @@ def run_case(mode: str, kind: str, count: int, rate_hz: float | None) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--count", type=int, default=POSE_COUNT, help="pose messages per case")
+    parser.add_argument("--rounds", type=int, default=3, help="alternating raw/sk8o pose rounds (median)")
     args = parser.parse_args()
     rows = []
+    # Pose rounds alternate raw and sk8o: scheduler and frequency drift on a shared machine moves
+    # both alike, and the median over the rounds is the figure (each round is printed too).
+    pose_rounds = [{mode: run_case(mode, "pose", args.count, None) for mode in ("raw", "sk8o")}
+                   for _ in range(args.rounds)]
     for mode in ("raw", "sk8o"):
-        rows.append(run_case(mode, "pose", args.count, None))
+        per_round = [r[mode] for r in pose_rounds]
+        rows.append({**per_round[0], "p50_ms": float(np.median([r["p50_ms"] for r in per_round])),
+                     "p99_ms": float(np.median([r["p99_ms"] for r in per_round])),
+                     "n": sum(r["n"] for r in per_round)})
     for mode in ("raw", "sk8o"):
         rows.append(run_case(mode, "depth15hz", FRAME_COUNT, 15.0))
     for mode in ("raw", "sk8o"):
         rows.append(run_case(mode, "depthmax", FRAME_COUNT, None))
-    print(f"{'case':<12} {'path':<6} {'n':>5} {'p50 ms':>8} {'p99 ms':>8} {'msg/s':>9}")
+    for i, r in enumerate(pose_rounds, 1):
+        raw_us, sk8o_us = r["raw"]["p50_ms"] * 1000, r["sk8o"]["p50_ms"] * 1000
+        change = (sk8o_us / raw_us - 1) * 100
+        print(f"pose round {i}: raw p50 {raw_us:.0f} us, sk8o p50 {sk8o_us:.0f} us ({change:+.0f} %)")
+    print(f"{'case':<12} {'path':<6} {'n':>5} {'p50 ms':>8} {'p99 ms':>8} {'msg/s':>9}  (pose: median of rounds)")
     for r in rows:
         print(f"{r['kind']:<12} {r['mode']:<6} {r['n']:>5} {r['p50_ms']:>8.3f} {r['p99_ms']:>8.3f} "
               f"{r['rate_hz']:>9.1f}")
@@ -161,7 +174,8 @@ def main() -> None:
     d15 = get[("sk8o", "depth15hz")]
     dmax = get[("sk8o", "depthmax")]
     print(f"pose p50 sk8o {get[('sk8o', 'pose')]['p50_ms'] * 1000:.0f} us vs raw "
-          f"{get[('raw', 'pose')]['p50_ms'] * 1000:.0f} us: +{overhead * 100:.0f} % (goal <= 20 %) | "
+          f"{get[('raw', 'pose')]['p50_ms'] * 1000:.0f} us: {overhead * 100:+.0f} % (goal <= 20 %, median of "
+          f"{len(pose_rounds)} rounds) | "
           f"depth 15 Hz p99 {d15['p99_ms']:.2f} ms (goal < 5) | depth max {dmax['rate_hz']:.0f} frames/s")
 
 

@@ -16,6 +16,7 @@ Nothing on the bus is trusted (docs/architecture.md, Trust on the bus):
 
 from __future__ import annotations
 
+import itertools
 import logging
 import signal
 import statistics
@@ -79,17 +80,21 @@ class SenderSkew:
     a dozen messages.
     """
 
-    recent: deque = field(default_factory=lambda: deque(maxlen=25))
+    recent: deque = field(default_factory=lambda: deque(maxlen=25))  # ns: converted only when read
     samples: int = 0
     warned: bool = False
 
     def add(self, skew_s: float) -> None:
+        self.add_ns(int(skew_s * 1e9))
+
+    def add_ns(self, skew_ns: int) -> None:
+        """Per received message: kept to an append (the median is taken when diagnostics ask)."""
         self.samples += 1
-        self.recent.append(skew_s)
+        self.recent.append(skew_ns)
 
     @property
     def skew_s(self) -> float:
-        return float(statistics.median(self.recent)) if self.recent else 0.0
+        return float(statistics.median(self.recent)) / 1e9 if self.recent else 0.0
 
 
 class BusOpenError(RuntimeError):
@@ -168,8 +173,7 @@ class Publisher(Generic[M]):
         self._pub = node.bus.session.declare_publisher(
             node.bus.key(t.name), encoding=encoding_for(t), congestion_control=congestion
         )
-        self._seq = 0
-        self._lock = threading.Lock()
+        self._next_seq = itertools.count(1).__next__  # atomic under the GIL: no lock per message
         self._sender = node.name.encode("utf-8")
         self._stats = node._stats[t.name]
 
@@ -186,15 +190,16 @@ class Publisher(Generic[M]):
     def publish_bytes(self, payload: bytes, stamp_ns: int | None = None, seq: int | None = None,
                       tapped: bool = True) -> int:
         """Send an already serialized payload (replay keeps the recorded bytes unchanged)."""
-        with self._lock:
-            self._seq += 1
-            seq = self._seq if seq is None else seq
-        stamp = self._node.clock.now_ns() if stamp_ns is None else int(stamp_ns)
-        if self._node.send_to_bus:
+        own_seq = self._next_seq()
+        seq = own_seq if seq is None else seq
+        node = self._node
+        stamp = node.clock.now_ns() if stamp_ns is None else int(stamp_ns)
+        if node.send_to_bus:
             self._pub.put(payload, attachment=pack_envelope(stamp, seq, self._sender))
         self._stats.published += 1
-        for tap in self._node.taps if tapped else ():
-            tap(self.topic.name, payload, stamp, seq)
+        if tapped and node.taps:
+            for tap in node.taps:
+                tap(self.topic.name, payload, stamp, seq)
         return seq
 
     def matching(self) -> bool:
@@ -280,9 +285,10 @@ class Node:
         """
         t = lookup_topic(name)
         senders = t.senders if only_senders else ()
+        st = self._stats[t.name]
 
         def on_sample(sample: zenoh.Sample) -> None:
-            received = self._decode(t, sample)
+            received = self._decode(t, sample, st)
             if received is None:
                 return
             if senders and received.sender not in senders:
@@ -292,7 +298,6 @@ class Node:
             try:
                 callback(received)
             except Exception as exc:  # noqa: BLE001 - the boundary: count, report, keep running
-                st = self._stats[t.name]
                 st.callback_errors += 1
                 self._report(t.name, f"callback error: {type(exc).__name__}: {exc}")
 
@@ -304,7 +309,7 @@ class Node:
         self._closables.append(reader)
         return reader
 
-    def _decode(self, t: Topic, sample: zenoh.Sample) -> Received | None:
+    def _decode(self, t: Topic, sample: zenoh.Sample, st: TopicStats | None = None) -> Received | None:
         """The typed message of a sample, or None (counted) when it is not one of ``t``'s.
 
         On every message of every node: the encoding is compared as a Zenoh object (no text) and
@@ -312,7 +317,8 @@ class Node:
         small next to the transport's (benchmarks/bus_latency.py).
         """
         received_ns = self.clock.now_ns()
-        st = self._stats[t.name]
+        if st is None:
+            st = self._stats[t.name]
         st.received += 1
         if sample.encoding != expected_encoding_object(t):
             st.wrong_type += 1
@@ -330,7 +336,7 @@ class Node:
             return None
         if self._judges_stamps and sender != self.name:
             ahead_ns = stamp_ns - received_ns
-            self._skews[sender or "?"].add(ahead_ns / 1e9)
+            self._skews[sender or "?"].add_ns(ahead_ns)
             if ahead_ns > self._future_tolerance_ns:
                 st.future_stamp += 1
                 self._report(t.name, f"message from '{sender}' stamped {ahead_ns / 1e9:.2f} s in the "
