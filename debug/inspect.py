@@ -166,7 +166,7 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
             simulated = True
             if truth.in_collision and not in_contact:
                 contacts += 1
-                text = _contact_text(truth)
+                text = contact_text(truth)
                 first_contact = first_contact or f"at {t_s:.2f} s, {text}"
                 events.append(Event(t_s, "contact", text))
             elif in_contact and not truth.in_collision:
@@ -180,7 +180,7 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
                       [diagnostics_summary(d) for _, d in sorted(reports.items())], malformed)
 
 
-def _contact_text(truth: m.SimTruth) -> str:
+def contact_text(truth: m.SimTruth) -> str:
     """One contact onset: what was touched and where the robot stood (map frame)."""
     what = truth.contact_obstacle or "an obstacle"
     return (f"contact with {what}, robot at x {truth.robot_map.x_m:.2f}, y {truth.robot_map.y_m:.2f} m "

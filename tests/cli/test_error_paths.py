@@ -57,6 +57,7 @@ MISSING_FILE = [
     ["show", "{yaml}"],
     ["sim", "{yaml}", "--no-record"],
     ["inspect", "{mcap}"],
+    ["check", "{mcap}"],
     ["rerun", "{mcap}"],
     ["plot", "{mcap}"],
     ["replay", "{mcap}", "--no-scouting"],
@@ -102,6 +103,7 @@ NOT_A_RECORDING = [
     ["slam-eval", "{file}"],
     ["inspect", "{file}"],
     ["tree", "{file}", "--port", "0"],
+    ["check", "{file}"],
 ]
 
 
