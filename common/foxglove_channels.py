@@ -31,7 +31,6 @@ import json
 from dataclasses import dataclass
 from typing import Callable
 
-import cv2
 import numpy as np
 from foxglove_schemas_protobuf.CameraCalibration_pb2 import CameraCalibration
 from foxglove_schemas_protobuf.Color_pb2 import Color
@@ -43,7 +42,6 @@ from foxglove_schemas_protobuf.PoseInFrame_pb2 import PoseInFrame
 from foxglove_schemas_protobuf.RawImage_pb2 import RawImage
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from google.protobuf.message import DecodeError, Message
-from scipy.spatial.transform import Rotation
 
 from bus_schemas import sk8o_msgs_pb2 as m
 from bus_schemas.registry import TOPICS
@@ -121,14 +119,21 @@ def camera_in_base(pose: m.Pose2D, t_map_camera: m.Transform) -> tuple[np.ndarra
     """base_link -> camera (translation, quaternion xyzw) from the map poses of both.
 
     The camera pose SLAM reports includes the robot's pitch and the camera's height; relative to
-    the planar base it is what a robot model's fixed joint would be, give or take the lean.
+    the planar base it is what a robot model's fixed joint would be, give or take the lean. The base
+    turns about z only, so undoing it is a 2-D rotation of the offset and one quaternion product
+    (written out: scipy's rotations would cost every reader of a recording a third of a second
+    of imports).
     """
-    q = t_map_camera.rotation
-    r_map_cam = Rotation.from_quat([q.x, q.y, q.z, q.w]) if (q.x or q.y or q.z or q.w) else Rotation.identity()
-    r_base_inv = Rotation.from_euler("z", -pose.yaw_rad)
+    c, s = np.cos(pose.yaw_rad), np.sin(pose.yaw_rad)
     tr = t_map_camera.translation
-    offset = np.array([tr.x - pose.x_m, tr.y - pose.y_m, tr.z])
-    return r_base_inv.apply(offset), (r_base_inv * r_map_cam).as_quat()
+    dx, dy = tr.x - pose.x_m, tr.y - pose.y_m
+    offset = np.array([c * dx + s * dy, -s * dx + c * dy, tr.z])
+    q = t_map_camera.rotation
+    bx, by, bz, bw = (q.x, q.y, q.z, q.w) if (q.x or q.y or q.z or q.w) else (0.0, 0.0, 0.0, 1.0)
+    norm = np.sqrt(bx * bx + by * by + bz * bz + bw * bw)
+    bx, by, bz, bw = bx / norm, by / norm, bz / norm, bw / norm
+    hz, hw = -np.sin(pose.yaw_rad / 2.0), np.cos(pose.yaw_rad / 2.0)  # the inverse yaw, (0, 0, hz, hw)
+    return offset, np.array([hw * bx - hz * by, hw * by + hz * bx, hw * bz + hz * bw, hw * bw - hz * bz])
 
 
 def tree_text(snap: m.TreeSnapshot) -> m.TreeText:
@@ -199,7 +204,7 @@ class FoxgloveChannels:
             return []
         try:
             return convert(msg)
-        except (ValueError, TypeError, cv2.error):
+        except (ValueError, TypeError):
             self.errors += 1
             return []
 
@@ -292,6 +297,8 @@ class FoxgloveChannels:
         return out
 
     def _camera(self, msg: Message) -> list[Derived]:
+        import cv2  # here, not at the top: readers of recordings never encode images
+
         assert isinstance(msg, m.RgbdFrame)
         stamp = msg.timestamp.ToNanoseconds()
         if not self.camera_due(stamp):
@@ -303,8 +310,11 @@ class FoxgloveChannels:
         self._last_camera_ns = stamp
         out = []
         rgb = np.frombuffer(msg.colour_rgb8, np.uint8).reshape(h, w, 3)
-        ok, jpeg = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR),
-                                [cv2.IMWRITE_JPEG_QUALITY, self.jpeg_quality])
+        try:
+            ok, jpeg = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR),
+                                    [cv2.IMWRITE_JPEG_QUALITY, self.jpeg_quality])
+        except cv2.error as exc:
+            raise ValueError(f"camera/rgbd frame {msg.frame_index}: JPEG encoding failed: {exc}") from None
         if not ok:
             raise ValueError(f"camera/rgbd frame {msg.frame_index}: JPEG encoding failed")
         colour = CompressedImage(frame_id=CAMERA_FRAME, format="jpeg", data=jpeg.tobytes())

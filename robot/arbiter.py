@@ -29,6 +29,7 @@ from bus.node import Bus, Node, Received
 from bus_schemas import sk8o_msgs_pb2 as m
 from common.clock import Clock, SimClock, nanoseconds
 from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
+from robot.publish_schedule import PublishSchedule
 from skills.safety_rules import GOOD_TRACKING, RETRACE_MAX_SPEED_MPS, RETRACE_MAX_YAW_RATE_RPS, STALE_POSE_S
 
 
@@ -239,11 +240,8 @@ class ArbiterNode(Node):
             raise ArbiterError(f"need rate_hz > 0 and check_hz >= rate_hz, got {rate_hz}, {check_hz}")
         super().__init__(name, bus, clock)
         self.core = Arbiter(limits, watchdog_s, manual_hold_s, pose_timeout_s)
-        self.period_ns = nanoseconds(1.0 / rate_hz)
-        # A check within half a check period of the publish time counts as on time, so timer
-        # jitter does not stretch a 66.7 ms period to the next check (83.3 ms).
-        self._slack_ns = nanoseconds(0.5 / check_hz)
-        self._next_pub_ns: int | None = None
+        self.schedule = PublishSchedule(rate_hz, check_hz)
+        self.period_ns = self.schedule.period_ns
         self._lock = threading.Condition()
         self._last_mode: Mode | None = None
         self._received: dict[str, int] = {name: 0 for name in INPUTS}
@@ -325,7 +323,7 @@ class ArbiterNode(Node):
         with self._lock:
             now_ns = self.clock.now_ns()
             out = self.core.output(now_ns)
-            on_time = fresh or self._next_pub_ns is None or now_ns >= self._next_pub_ns - self._slack_ns
+            on_time = self.schedule.due(now_ns, fresh)
             if on_time or out.mode != self._last_mode:
                 msg = m.MotorCommand(speed_mps=out.speed_mps, yaw_rate_rps=out.yaw_rate_rps,
                                      # Mode's values are MotorCommand.Mode's (see Mode)
@@ -336,12 +334,7 @@ class ArbiterNode(Node):
                     msg.frame_stamp.FromNanoseconds(out.frame_stamp_ns)
                 self.publish("cmd/motors", msg, stamp_ns=now_ns)
                 self._last_mode = out.mode
-                if fresh:
-                    self._next_pub_ns = now_ns + self.period_ns
-                elif on_time:
-                    next_ns = self._next_pub_ns
-                    late = next_ns is None or now_ns - next_ns > self.period_ns
-                    self._next_pub_ns = (now_ns if late or next_ns is None else next_ns) + self.period_ns
+                self.schedule.sent(now_ns, fresh, on_time)
             self.steps += 1
             self._lock.notify_all()
             return out

@@ -31,6 +31,7 @@ from bus_schemas.lcm_link import DEFAULT_LCM_URL, JOYSTICK_CHANNEL, MOTION_REF_C
 from common.clock import Clock, nanoseconds
 from common.limits import MAX_SPEED_MPS, MAX_YAW_RATE_RPS
 from common.recording import McapRecordingWriter
+from robot.publish_schedule import PublishSchedule
 
 log = logging.getLogger("sk8o.robot.bridge")
 
@@ -277,9 +278,8 @@ class LcmBridge(Node):
         self.lc = open_lcm(lcm_url)
         super().__init__(name, bus, clock)
         self.record = record
-        self.period_ns = nanoseconds(1.0 / rate_hz)
-        self._slack_ns = nanoseconds(0.5 / check_hz)
-        self._next_pub_ns: int | None = None
+        self.schedule = PublishSchedule(rate_hz, check_hz)
+        self.period_ns = self.schedule.period_ns
         self._last_zero: bool | None = None
         self._lock = threading.Lock()
         self._seq = 0
@@ -391,18 +391,13 @@ class LcmBridge(Node):
                 return Reference(0.0, 0.0, m.MotorCommand.ZERO, True, "bridge stopping")
             now_ns = self.clock.now_ns()
             ref = self.core.reference(now_ns)
-            on_time = fresh or self._next_pub_ns is None or now_ns >= self._next_pub_ns - self._slack_ns
+            on_time = self.schedule.due(now_ns, fresh)
             if on_time or ref.bridge_zero != self._last_zero:
                 if ref.bridge_zero != self._last_zero and ref.bridge_zero and self._last_zero is not None:
                     log.warning("%s: zero references: %s", self.name, ref.reason)
                 self._send(ref, now_ns)
                 self._last_zero = ref.bridge_zero
-                if fresh:
-                    self._next_pub_ns = now_ns + self.period_ns
-                elif on_time:
-                    next_ns = self._next_pub_ns
-                    late = next_ns is None or now_ns - next_ns > self.period_ns
-                    self._next_pub_ns = (now_ns if late or next_ns is None else next_ns) + self.period_ns
+                self.schedule.sent(now_ns, fresh, on_time)
             return ref
 
     def _send(self, ref: Reference, now_ns: int) -> None:

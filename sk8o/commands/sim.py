@@ -235,20 +235,32 @@ def _contact_text(s) -> str:
             f"{s.contact_time_s:.1f} s in contact{more}")
 
 
-def format_summary(s) -> str:
+def _outcome_rows(s, how: str, time_text: str) -> list[tuple[str, str]]:
+    """The rows both modes start with: what ran, how it ended, how far it drove."""
     verdict = "SUCCEEDED" if s.success else s.result.upper()
-    goal = _goal_text(s.distance_to_goal_m)
-    rows = [
-        ("mission", f"{s.mission} in world {s.world} ({s.resolution}, pose from {s.pose_source})"),
+    return [
+        ("mission", f"{s.mission} in world {s.world} ({s.resolution}, {how})"),
         ("result", f"{verdict}: {s.reason}"),
-        ("time", f"{s.sim_time_s:.1f} s simulated in {s.wall_time_s:.1f} s wall ({s.speed_x_realtime:.1f}x real time)"),
-        ("path driven", f"{s.path_length_m:.2f} m, {goal}"),
+        ("time", time_text),
+        ("path driven", f"{s.path_length_m:.2f} m, {_goal_text(s.distance_to_goal_m)}"),
         ("replans", str(s.replans)),
-        ("time lost", f"{s.time_tracking_lost_s:.1f} s tracking lost, {s.time_rate_paused_s:.1f} s mapping paused"),
+    ]
+
+
+def _safety_rows(s, contact: str) -> list[tuple[str, str]]:
+    return [
         ("clearance", f"{s.min_clearance_m:.2f} m minimum to any obstacle"),
-        ("contact", _contact_text(s)),
+        ("contact", contact),
         ("safety", _safety_text(s.safety_violations)),
     ]
+
+
+def format_summary(s) -> str:
+    rows = _outcome_rows(s, f"pose from {s.pose_source}", f"{s.sim_time_s:.1f} s simulated in "
+                         f"{s.wall_time_s:.1f} s wall ({s.speed_x_realtime:.1f}x real time)")
+    rows.append(("time lost", f"{s.time_tracking_lost_s:.1f} s tracking lost, "
+                              f"{s.time_rate_paused_s:.1f} s mapping paused"))
+    rows += _safety_rows(s, _contact_text(s))
     if s.recording:
         rows.append(("recording", s.recording))
     if s.picture:
@@ -258,21 +270,13 @@ def format_summary(s) -> str:
 
 def format_distributed(s) -> str:
     """The lockstep summary's rows, then this mode's own."""
-    verdict = "SUCCEEDED" if s.success else s.result.upper()
-    goal = _goal_text(s.distance_to_goal_m)
     contact = "none" if not s.contacts else f"FAILED: {s.contact_obstacle or 'an obstacle'}, {s.contacts} contacts"
     skipped = ", ".join(f"{r} skipped {s.frames_skipped.get(r, 0)}" for r in ("slam", "perception"))
     cpu = ", ".join(f"{p.role} {p.cpu_percent:.0f}%" + (f" ({p.restarts} restarts)" if p.restarts else "")
                     for p in sorted(s.processes, key=lambda p: -p.cpu_percent))
-    rows = [
-        ("mission", f"{s.mission} in world {s.world} ({s.resolution}, every node its own process, real time)"),
-        ("result", f"{verdict}: {s.reason}"),
-        ("time", f"{s.time_s:.1f} s wall"),
-        ("path driven", f"{s.path_length_m:.2f} m, {goal}"),
-        ("replans", str(s.replans)),
-        ("clearance", f"{s.min_clearance_m:.2f} m minimum to any obstacle"),
-        ("contact", contact),
-        ("safety", _safety_text(s.safety_violations)),
+    rows = _outcome_rows(s, "every node its own process, real time", f"{s.time_s:.1f} s wall")
+    rows += _safety_rows(s, contact)
+    rows += [
         ("frame->motor", _latency_text(s.latency_ms, s.latency_samples)),
         ("frames", f"{s.frames_published} published; {skipped} ({s.dropped_percent:.1f} % dropped)"),
         ("tick overruns", str(s.tick_overruns)),

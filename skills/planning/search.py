@@ -55,6 +55,19 @@ def _check_request(blocked: np.ndarray, known_free: np.ndarray | None,
             raise OutsideGridError(f"{name} cell ({row}, {col}) is outside the {height} x {width} grid")
 
 
+def _request(blocked: np.ndarray, known_free: np.ndarray | None, start_rc: tuple[int, int],
+             goal_rc: tuple[int, int], planner: str,
+             cell_cost: np.ndarray | None = None) -> tuple[tuple[int, int], tuple[int, int], PlanResult | None]:
+    """Every planner's first steps, in one place: the cells as ints, the request checked (a
+    PlanningError when it is malformed), and the result when start or goal is blocked (else None)."""
+    start_rc = (int(start_rc[0]), int(start_rc[1]))
+    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
+    _check_request(blocked, known_free, start_rc, goal_rc)
+    if planner == "astar":
+        _check_cost(blocked, cell_cost)
+    return start_rc, goal_rc, _blocked_endpoint(blocked, start_rc, goal_rc, planner)
+
+
 def path_length_cells(cells: np.ndarray) -> float:
     """Length of an 8-connected cell path in cell units (straight 1, diagonal sqrt 2)."""
     if len(cells) < 2:
@@ -149,10 +162,7 @@ def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
     if not kernels.available(exact_either_way=True):
         return plan_bfs_reference(blocked, known_free, start_rc, goal_rc, allow_unknown=allow_unknown,
                                   avoid=avoid, relaxed=relaxed)
-    start_rc = (int(start_rc[0]), int(start_rc[1]))
-    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
-    _check_request(blocked, known_free, start_rc, goal_rc)
-    failure = _blocked_endpoint(blocked, start_rc, goal_rc, "bfs")
+    start_rc, goal_rc, failure = _request(blocked, known_free, start_rc, goal_rc, "bfs")
     if failure is not None:
         return failure
     for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid, relaxed):
@@ -173,10 +183,7 @@ def plan_bfs_reference(blocked: np.ndarray, known_free: np.ndarray | None,
     cells to keep out of when a route exists without them. The result's ``pass_used`` says which
     pass found the route.
     """
-    start_rc = (int(start_rc[0]), int(start_rc[1]))
-    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
-    _check_request(blocked, known_free, start_rc, goal_rc)
-    failure = _blocked_endpoint(blocked, start_rc, goal_rc, "bfs")
+    start_rc, goal_rc, failure = _request(blocked, known_free, start_rc, goal_rc, "bfs")
     if failure is not None:
         return failure
     for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid, relaxed):
@@ -252,11 +259,7 @@ def plan_astar(blocked: np.ndarray, known_free: np.ndarray | None,
     if not kernels.available():
         return plan_astar_reference(blocked, known_free, start_rc, goal_rc, cell_cost=cell_cost,
                                     allow_unknown=allow_unknown, avoid=avoid, relaxed=relaxed)
-    start_rc = (int(start_rc[0]), int(start_rc[1]))
-    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
-    _check_request(blocked, known_free, start_rc, goal_rc)
-    _check_cost(blocked, cell_cost)
-    failure = _blocked_endpoint(blocked, start_rc, goal_rc, "astar")
+    start_rc, goal_rc, failure = _request(blocked, known_free, start_rc, goal_rc, "astar", cell_cost)
     if failure is not None:
         return failure
     cost = kernels.padded_cost(cell_cost) if cell_cost is not None and np.any(cell_cost) else None
@@ -278,11 +281,7 @@ def plan_astar_reference(blocked: np.ndarray, known_free: np.ndarray | None,
     A* with the octile heuristic; the search is scipy's Dijkstra bounded by the octile distance.
     Two passes like :func:`plan_bfs`.
     """
-    start_rc = (int(start_rc[0]), int(start_rc[1]))
-    goal_rc = (int(goal_rc[0]), int(goal_rc[1]))
-    _check_request(blocked, known_free, start_rc, goal_rc)
-    _check_cost(blocked, cell_cost)
-    failure = _blocked_endpoint(blocked, start_rc, goal_rc, "astar")
+    start_rc, goal_rc, failure = _request(blocked, known_free, start_rc, goal_rc, "astar", cell_cost)
     if failure is not None:
         return failure
     lower_bound = octile_cells(start_rc, goal_rc)
