@@ -2,6 +2,7 @@
 
 The footprint is a circle on the floor; an obstacle counts when some part of it is lower than
 the robot's body height (a desk top at 0.72 m does not touch a 0.6 m tall robot, its legs do).
+Actors (people) are cylinders standing on the floor, placed where they are at the sim time asked for.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ DEFAULT_BODY_HEIGHT_M = 0.60
 class NearestObstacle:
     """The obstacle whose footprint is nearest to a point, and the distance to it.
 
-    ``kind`` is "wall", "box" or "cylinder" ("" when the world has no obstacle the body can touch);
+    ``kind`` is "wall", "box", "cylinder" or "person" ("" when the world has no obstacle the body can touch);
     ``clearance_m`` is negative inside the obstacle's footprint.
     """
 
@@ -37,9 +38,10 @@ class NearestObstacle:
 NO_OBSTACLE = NearestObstacle("", "", math.inf)
 
 
-def nearest_obstacle(world: World, x: float, y: float,
-                     body_height_m: float = DEFAULT_BODY_HEIGHT_M) -> NearestObstacle:
-    """The obstacle footprint nearest to the point (x, y) in the world frame, with its clearance."""
+def nearest_obstacle(world: World, x: float, y: float, body_height_m: float = DEFAULT_BODY_HEIGHT_M,
+                     t_s: float = 0.0) -> NearestObstacle:
+    """The obstacle footprint nearest to the point (x, y) in the world frame at sim time ``t_s``, with its
+    clearance."""
     best = NO_OBSTACLE
     p = np.array([x, y], dtype=float)
     for wall in world.walls:
@@ -67,16 +69,21 @@ def nearest_obstacle(world: World, x: float, y: float,
         d = math.hypot(x - cyl.centre_xy[0], y - cyl.centre_xy[1]) - cyl.radius_m
         if d < best.clearance_m:
             best = NearestObstacle("cylinder", cyl.name, d)
+    for actor in world.actors:
+        ax, ay = actor.position(t_s)
+        d = math.hypot(x - ax, y - ay) - actor.radius_m
+        if d < best.clearance_m:
+            best = NearestObstacle("person", actor.name, d)
     return best
 
 
-def min_clearance_m(world: World, x: float, y: float,
-                    body_height_m: float = DEFAULT_BODY_HEIGHT_M) -> float:
+def min_clearance_m(world: World, x: float, y: float, body_height_m: float = DEFAULT_BODY_HEIGHT_M,
+                    t_s: float = 0.0) -> float:
     """Distance in metres from the point (x, y) to the nearest obstacle footprint (negative inside)."""
-    return nearest_obstacle(world, x, y, body_height_m).clearance_m
+    return nearest_obstacle(world, x, y, body_height_m, t_s).clearance_m
 
 
 def footprint_collides(world: World, x: float, y: float, radius_m: float = 0.16,
-                       body_height_m: float = DEFAULT_BODY_HEIGHT_M) -> bool:
-    """True when a footprint circle of ``radius_m`` at (x, y) overlaps an obstacle."""
-    return min_clearance_m(world, x, y, body_height_m) < radius_m
+                       body_height_m: float = DEFAULT_BODY_HEIGHT_M, t_s: float = 0.0) -> bool:
+    """True when a footprint circle of ``radius_m`` at (x, y) overlaps an obstacle at sim time ``t_s``."""
+    return min_clearance_m(world, x, y, body_height_m, t_s) < radius_m

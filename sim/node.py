@@ -26,12 +26,14 @@ from bus.node import Bus, Node, Received
 from common.camera import D455_640x480, Intrinsics, RgbdFrame, frame_to_msg
 from common.clock import Clock, SimClock, WallClock, nanoseconds
 from common.geometry import fill_transform, invert_transform
+from sim import edits
+from sim.actors import Actor
 from sim.collision import nearest_obstacle
 from sim.dynamics import RobotState, Sk8oDynamics
 from sim.motor_board import LcmMotorBoard
 from sim.render import Renderer
 from sim.robot import RobotParams
-from sim.world import World
+from sim.world import Box, Cylinder, World
 
 log = logging.getLogger("sk8o.sim")
 
@@ -80,16 +82,23 @@ def _command(motor_cmd: Any) -> tuple[float, float]:
 
 
 class SimCore:
-    """Dynamics + contacts + wheel odometry + rendering as one deterministic step."""
+    """Dynamics + contacts + wheel odometry + rendering as one deterministic step.
+
+    The world may change during a run (:meth:`add_box`, :meth:`add_cylinder`, :meth:`add_actor`,
+    :meth:`move_object`, :meth:`remove_object`, all in the world frame): ``world`` is always the current
+    World, and the next step collides with it and renders it. Actors are placed at each step's sim time
+    (:attr:`time_s`, seconds since ``start_ns``) before the contact check and the render.
+    """
 
     def __init__(self, world: World, params: RobotParams | None = None,
                  intrinsics: Intrinsics = D455_640x480, seed: int = 0, start_ns: int = 0) -> None:
         self.world = world
         self.params = params or RobotParams()
         self.intrinsics = intrinsics
-        self.renderer = Renderer(world, intrinsics, seed=seed)
+        self.renderer = Renderer(world, intrinsics, seed=seed, t_s=0.0)
         self.dynamics = Sk8oDynamics(self.params, world.start_pose, seed=seed)
         self.T_map_world = invert_transform(world.T_world_map())
+        self.start_ns = int(start_ns)
         self.stamp_ns = int(start_ns)
         self.steps = 0
         self.contacts = 0
@@ -110,14 +119,20 @@ class SimCore:
              stamp_ns: int | None = None) -> tuple[RgbdFrame | None, Truth]:
         """Hold ``motor_cmd`` for ``dt_s``, stop at obstacles, then render the new view.
 
-        The new time is the old one plus ``dt_s``, or ``stamp_ns`` when given (a live clock).
+        The new time is the old one plus ``dt_s``, or ``stamp_ns`` when given (a live clock); actors are
+        where they are at that time. A step that would end in contact is undone unless it leaves more
+        clearance than standing still would (an actor walked into the robot, or a box appeared on it:
+        the robot may back out, it cannot push in).
         """
         speed, yaw_rate = _command(motor_cmd)
+        stamp = int(stamp_ns) if stamp_ns is not None else self.stamp_ns + nanoseconds(dt_s)
+        t_s = self._time_s(stamp)
+        body_h = self.params.body_height_m
         before = self.dynamics.state
         state = self.dynamics.step(speed, yaw_rate, dt_s)
-        touched = nearest_obstacle(self.world, state.x, state.y, self.params.body_height_m)
+        touched = nearest_obstacle(self.world, state.x, state.y, body_h, t_s)
         hit = touched.clearance_m < self.params.radius_m
-        if hit:
+        if hit and touched.clearance_m <= nearest_obstacle(self.world, before.x, before.y, body_h, t_s).clearance_m:
             self.dynamics.block(before.x, before.y)
         if hit and not self.in_collision:
             self.contacts += 1
@@ -130,15 +145,52 @@ class SimCore:
             self.contact_obstacle = touched.label
         elif self.in_collision:
             after = self.dynamics.state
-            near = nearest_obstacle(self.world, after.x, after.y, self.params.body_height_m)
+            near = nearest_obstacle(self.world, after.x, after.y, body_h, t_s)
             self.in_collision = near.clearance_m < self.params.radius_m + CONTACT_RELEASE_M
             if not self.in_collision:
                 self.contact_obstacle = ""
         self._measured = self._measure_wheels()
         self.steps += 1
-        self.stamp_ns = int(stamp_ns) if stamp_ns is not None else self.stamp_ns + nanoseconds(dt_s)
+        self.stamp_ns = stamp
         frame = self.render() if render else None
         return frame, self.truth()
+
+    @property
+    def time_s(self) -> float:
+        """Sim time of the current step: seconds since ``start_ns`` (what actors' ``start_s`` counts in)."""
+        return self._time_s(self.stamp_ns)
+
+    def _time_s(self, stamp_ns: int) -> float:
+        return (stamp_ns - self.start_ns) * 1e-9
+
+    # --- a world that changes ------------------------------------------------------------------------
+
+    def add_box(self, box: Box) -> None:
+        """Put ``box`` (world frame, a name no other object has) into the world from the next step."""
+        self.world = edits.with_box(self.world, box)
+
+    def add_cylinder(self, cylinder: Cylinder) -> None:
+        """Put ``cylinder`` (world frame, a new name) into the world from the next step."""
+        self.world = edits.with_cylinder(self.world, cylinder)
+
+    def add_actor(self, actor: Actor) -> None:
+        """Let ``actor`` walk from the next step (its ``start_s`` is in :attr:`time_s`; a contact with
+        it is "person '<name>'")."""
+        self.world = edits.with_actor(self.world, actor)
+
+    def move_object(self, name: str, xy: tuple[float, float], yaw_deg: float | None = None) -> None:
+        """Centre box or cylinder ``name`` at ``xy`` (world frame; a box turned to ``yaw_deg`` when given),
+        or stop actor ``name`` and have it stand at ``xy``; from the next step. Unknown name: KeyError."""
+        self.world = edits.moved(self.world, name, xy, yaw_deg)
+
+    def remove_object(self, name: str) -> None:
+        """Take the wall, box, cylinder or actor ``name`` out of the world from the next step.
+        Unknown name: KeyError (sim.edits.UnknownObjectError) naming the objects there are."""
+        self.world = edits.without(self.world, name)
+
+    def object_names(self) -> tuple[str, ...]:
+        """Names of the walls, boxes, cylinders and actors now in the world."""
+        return edits.object_names(self.world)
 
     def _measure_wheels(self) -> tuple[float, float]:
         """(speed_mps, yaw_rate_rps) the motor board measures now: the wheels, not the ground.
@@ -155,7 +207,11 @@ class SimCore:
         return self._measured
 
     def render(self) -> RgbdFrame:
-        """The camera frame at the current pose and time (blurred by the body's rotation)."""
+        """The camera frame of the current world at the current pose and time (blurred by the body's
+        rotation)."""
+        t_s = self.time_s
+        if self.renderer.world is not self.world or (self.world.actors and self.renderer.t_s != t_s):
+            self.renderer.set_world(self.world, t_s)
         omega = self.dynamics.angular_velocity_camera_rps()
         frame = self.renderer.render(self.dynamics.T_world_camera(),
                                      angular_rate_rps=float(np.linalg.norm(omega)),
@@ -175,8 +231,8 @@ class SimCore:
             robot_world=(state.x, state.y, state.yaw),
             robot_map=(float(T_map_body[0, 3]), float(T_map_body[1, 3]), yaw_map),
             in_collision=self.in_collision, contacts=self.contacts,
-            min_clearance_m=nearest_obstacle(self.world, state.x, state.y, self.params.body_height_m).clearance_m
-            - self.params.radius_m,
+            min_clearance_m=nearest_obstacle(self.world, state.x, state.y, self.params.body_height_m,
+                                             self.time_s).clearance_m - self.params.radius_m,
             contact_obstacle=self.contact_obstacle if self.in_collision else "",
             measured_speed_mps=self._measured[0], measured_yaw_rate_rps=self._measured[1])
 

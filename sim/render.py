@@ -26,7 +26,7 @@ import numpy as np
 
 from common.camera import DEPTH_MAX_M, DEPTH_MIN_M, D455_640x480, Intrinsics, RgbdFrame
 from sim.textures import LEVELS, TEXELS_PER_M, TILE_TEXELS, material_levels
-from sim.world import World
+from sim.world import Cylinder, World
 
 NEAR_M = 0.05  # clip plane for rasterising; depth below DEPTH_MIN_M is reported invalid anyway
 LIGHT_DIR = np.array([0.35, 0.55, 0.76]) / np.linalg.norm([0.35, 0.55, 0.76])
@@ -68,12 +68,24 @@ class _Faces:
 class Renderer:
     """Renders RGB-D frames of ``world`` from camera poses ``T_world_camera``.
 
-    One renderer reuses its scratch buffers from frame to frame: use one per thread.
+    One renderer reuses its scratch buffers from frame to frame: use one per thread. A world that
+    changes during a run is handed over with :meth:`set_world`; the noise tables, the scratch buffers
+    and (while the set of materials stays the same) the texture atlas are kept.
     """
 
+    world: World  # what is drawn ...
+    t_s: float  # ... with its actors where they are at this sim time
+    _faces: _Faces
+    _caps: dict[int, list[tuple[int, float]]]  # cylinder index -> its end discs' (face row, z)
+    _cylinders: list[dict]
+    _cyl_corners: np.ndarray
+    _axes32: tuple[np.ndarray, np.ndarray]  # texture axes per face (float32), as the offsets are computed
+    _off: np.ndarray  # seeded texture offsets per face (m)
+    _origin: np.ndarray  # where each face's texture is anchored (world frame)
+
     def __init__(self, world: World, intrinsics: Intrinsics = D455_640x480, seed: int = 0,
-                 noise: NoiseModel | None = None) -> None:
-        self.world = world
+                 noise: NoiseModel | None = None, t_s: float = 0.0) -> None:
+        """``t_s``: the sim time at which the world's actors are drawn (see :meth:`set_world`)."""
         self.intrinsics = intrinsics
         self.seed = int(seed)
         self.noise = noise or NoiseModel()
@@ -81,52 +93,9 @@ class Renderer:
         self._h, self._w = h, w
         self._xn = ((np.arange(w) - intrinsics.cx) / intrinsics.fx).astype(np.float32)
         self._yn = ((np.arange(h) - intrinsics.cy) / intrinsics.fy).astype(np.float32)
-
-        materials: list[str] = []
-        faces = _build_faces(world, materials)
-        self._faces = faces
-        self._cylinders = _build_cylinders(world, materials)
-        self._cyl_corners = np.array([_box_corners(c["bbox"]) for c in self._cylinders]).reshape(-1, 8, 3)
-        # One texture library for every world: surfaces differ by their seeded uv offsets.
-        self._atlas = np.concatenate([material_levels(m, 0).reshape(-1)
-                                      for m in materials]) if materials else np.zeros(1, np.uint32)
-
-        f_total = len(faces.normal) + len(self._cylinders)
-        if f_total >= np.iinfo(np.int16).max:
-            raise ValueError(f"world '{world.name}' has {f_total} surfaces; the renderer handles "
-                             f"at most {np.iinfo(np.int16).max - 1}")
-        # Per-face tables with one extra sentinel row at the end, read where no surface is hit.
-        level_size = TILE_TEXELS * TILE_TEXELS
-        mat = np.concatenate([faces.material, [c["material"] for c in self._cylinders], [0]])
-        self._tex_base = (mat * (LEVELS * level_size)).astype(np.int32)
-        normals = np.concatenate([faces.normal, np.array([c["shade_normal"] for c in self._cylinders]
-                                                         ).reshape(-1, 3), [[0, 0, 1]]])
-        ndl = normals @ LIGHT_DIR
-        two_sided = np.concatenate([~faces.one_sided, np.ones(len(self._cylinders), bool), [False]])
-        ndl = np.where(two_sided, np.abs(ndl), np.maximum(ndl, 0.0))
-        shade = 0.6 + 0.4 * ndl
-        shade[-1] = 0.0
-        self._shade = np.round(shade * 255).astype(np.uint8)
-        au = np.concatenate([faces.axis_u, np.tile([[0.7071, 0.7071, 0.0]], (len(self._cylinders), 1)),
-                             [[0, 0, 0]]]).astype(np.float32)
-        av = np.concatenate([faces.axis_v, np.tile([[0.0, 0.0, 1.0]], (len(self._cylinders), 1)),
-                             [[0, 0, 0]]]).astype(np.float32)
-        origin = np.concatenate([faces.corners[:, 0, :], np.array(
-            [c["origin"] for c in self._cylinders]).reshape(-1, 3), [[0, 0, 0]]])
-        off = np.concatenate([faces.offset_uv, np.array([c["offset_uv"] for c in self._cylinders]
-                                                        ).reshape(-1, 2), [[0, 0]]])
-        # u = axis_u . p + cu, in texels, kept positive so the bit-mask wrap is a plain modulo.
-        self._au = au.astype(np.float64) * TEXELS_PER_M
-        self._av = av.astype(np.float64) * TEXELS_PER_M
-        self._cu = (off[:, 0] - np.einsum("ij,ij->i", au, origin)) * TEXELS_PER_M + _UV_BIAS
-        self._cv = (off[:, 1] - np.einsum("ij,ij->i", av, origin)) * TEXELS_PER_M + _UV_BIAS
-        self._shiny = np.concatenate([faces.shiny, -np.ones(len(self._cylinders) + 1)]).astype(np.float32)
-        self._has_shiny = bool((self._shiny >= 0).any())
-        self._sentinel = f_total  # face id of "no surface": the last row of every table
-        self._inv_dist = np.zeros(f_total + 1, np.float32)
-        self._n_faces = len(faces.normal)
-        self._surface_names = list(faces.owner) + [c.name for c in world.cylinders]
-        self._f_total = f_total
+        self._materials: list[str] = []
+        self._atlas = np.zeros(1, np.uint32)
+        self._build(world, t_s)
 
         # Noise tables, read at a random offset each frame.
         rng = np.random.default_rng([self.seed, 0x5EED])
@@ -142,6 +111,104 @@ class Renderer:
         self._cols = np.arange(w, dtype=np.float32)[None, :]
         self._u = np.zeros((h, w), np.float32)  # texture coordinates in texels (biased > 0)
         self._v = np.zeros((h, w), np.float32)
+
+    def set_world(self, world: World, t_s: float | None = None) -> bool:
+        """Draw ``world`` from the next frame on, its actors where they are at sim time ``t_s`` (None:
+        the time of the last call).
+
+        When only cylinder and actor centres differ from the current world (same objects otherwise,
+        a walking person), they are moved in place; anything else rebuilds the surface tables.
+        Either way the frames are the same as a new renderer's would be. Returns True on the fast path.
+        """
+        t_s = self.t_s if t_s is None else float(t_s)
+        if not _same_layout(self.world, world):
+            self._build(world, t_s)
+            return False
+        self.world, self.t_s = world, t_s
+        centres = _cylinder_centres(world, t_s)
+        moved = [k for k, c in enumerate(centres) if c != self._cylinders[k]["centre"]]
+        if not moved:
+            return True
+        corners, origin = self._faces.corners, self._origin
+        for k in moved:
+            cyl = self._cylinders[k]
+            cyl.update(_cylinder_entry(centres[k], cyl["radius"], cyl["z0"], cyl["z1"], cyl["anchored"]))
+            self._cyl_corners[k] = _box_corners(cyl["bbox"])
+            origin[self._n_faces + k] = cyl["origin"]
+            for row, z in self._caps.get(k, ()):
+                # A level square moved sideways keeps its normal and texture axes: only corners change.
+                corners[row] = np.asarray(_cap_quad(centres[k], cyl["radius"], z), dtype=float)
+                origin[row] = corners[row, 0]
+        self._uv_tables()
+        return True
+
+    def _build(self, world: World, t_s: float) -> None:
+        """Every surface table of ``world`` (actors placed at ``t_s``); the atlas only when the materials
+        differ from the current ones."""
+        materials: list[str] = []
+        caps: dict[int, list[tuple[int, float]]] = {}
+        round_things = _round_things(world, t_s)
+        faces = _build_faces(world, materials, round_things, caps)
+        cylinders = _build_cylinders(materials, round_things)
+        f_total = len(faces.normal) + len(cylinders)
+        if f_total >= np.iinfo(np.int16).max:
+            raise ValueError(f"world '{world.name}' has {f_total} surfaces; the renderer handles "
+                             f"at most {np.iinfo(np.int16).max - 1}")
+        self.world, self.t_s = world, float(t_s)
+        self._faces = faces
+        self._caps = caps
+        self._cylinders = cylinders
+        self._cyl_corners = np.array([_box_corners(c["bbox"]) for c in cylinders]).reshape(-1, 8, 3)
+        if materials != self._materials:
+            # One texture library for every world: surfaces differ by their seeded uv offsets.
+            self._atlas = np.concatenate([material_levels(m, 0).reshape(-1)
+                                          for m in materials]) if materials else np.zeros(1, np.uint32)
+            self._materials = materials
+
+        # Per-face tables with one extra sentinel row at the end, read where no surface is hit.
+        level_size = TILE_TEXELS * TILE_TEXELS
+        mat = np.concatenate([faces.material, [c["material"] for c in cylinders], [0]])
+        self._tex_base = (mat * (LEVELS * level_size)).astype(np.int32)
+        self._shiny = np.concatenate([faces.shiny, -np.ones(len(cylinders) + 1)]).astype(np.float32)
+        self._has_shiny = bool((self._shiny >= 0).any())
+        self._sentinel = f_total  # face id of "no surface": the last row of every table
+        self._inv_dist = np.zeros(f_total + 1, np.float32)
+        self._n_faces = len(faces.normal)
+        self._surface_names = list(faces.owner) + [c["name"] for c in cylinders]
+        self._f_total = f_total
+        self._shading_tables()
+        self._origin = np.concatenate([faces.corners[:, 0, :], np.array(
+            [c["origin"] for c in cylinders]).reshape(-1, 3), [[0, 0, 0]]])
+        self._uv_tables()
+
+    def _shading_tables(self) -> None:
+        """Shade and texture axes per face: they depend on orientations only, not on where things stand."""
+        faces, cylinders = self._faces, self._cylinders
+        normals = np.concatenate([faces.normal, np.array([c["shade_normal"] for c in cylinders]
+                                                         ).reshape(-1, 3), [[0, 0, 1]]])
+        ndl = normals @ LIGHT_DIR
+        two_sided = np.concatenate([~faces.one_sided, np.ones(len(cylinders), bool), [False]])
+        ndl = np.where(two_sided, np.abs(ndl), np.maximum(ndl, 0.0))
+        shade = 0.6 + 0.4 * ndl
+        shade[-1] = 0.0
+        self._shade = np.round(shade * 255).astype(np.uint8)
+        au = np.concatenate([faces.axis_u, np.tile([[0.7071, 0.7071, 0.0]], (len(cylinders), 1)),
+                             [[0, 0, 0]]]).astype(np.float32)
+        av = np.concatenate([faces.axis_v, np.tile([[0.0, 0.0, 1.0]], (len(cylinders), 1)),
+                             [[0, 0, 0]]]).astype(np.float32)
+        self._axes32 = au, av
+        self._off = np.concatenate([faces.offset_uv, np.array([c["offset_uv"] for c in cylinders]
+                                                              ).reshape(-1, 2), [[0, 0]]])
+        self._au = au.astype(np.float64) * TEXELS_PER_M
+        self._av = av.astype(np.float64) * TEXELS_PER_M
+
+    def _uv_tables(self) -> None:
+        """Texture offsets per face from where each surface's texture origin (``_origin``) is now."""
+        au, av = self._axes32
+        off, origin = self._off, self._origin
+        # u = axis_u . p + cu, in texels, kept positive so the bit-mask wrap is a plain modulo.
+        self._cu = (off[:, 0] - np.einsum("ij,ij->i", au, origin)) * TEXELS_PER_M + _UV_BIAS
+        self._cv = (off[:, 1] - np.einsum("ij,ij->i", av, origin)) * TEXELS_PER_M + _UV_BIAS
 
     # -- public ---------------------------------------------------------------------------------
 
@@ -520,20 +587,56 @@ def _uv_offset(seed: int, index: int) -> tuple[float, float]:
     return tuple(rng.uniform(0.0, TILE_TEXELS / TEXELS_PER_M, 2))
 
 
-def _build_faces(world: World, materials: list[str]) -> _Faces:
+def _same_layout(a: World, b: World) -> bool:
+    """The same surfaces apart from where cylinders and actors stand: what set_world moves in place."""
+    if a is b:
+        return True
+    return (a.size_xy_m == b.size_xy_m and a.ceiling_height_m == b.ceiling_height_m and a.seed == b.seed
+            and a.walls == b.walls and a.boxes == b.boxes and a.shiny == b.shiny
+            and [(c.name, c.radius_m, c.height_m, c.z_min_m, c.texture, c.texture_seed) for c in a.cylinders]
+            == [(c.name, c.radius_m, c.height_m, c.z_min_m, c.texture, c.texture_seed) for c in b.cylinders]
+            and [(p.name, p.radius_m, p.height_m, p.texture) for p in a.actors]
+            == [(p.name, p.radius_m, p.height_m, p.texture) for p in b.actors])
+
+
+def _cylinder_centres(world: World, t_s: float) -> list[tuple[float, float]]:
+    """Centres of the world's cylinders, then of its actors at sim time ``t_s``."""
+    return [c.centre_xy for c in world.cylinders] + [a.position(t_s) for a in world.actors]
+
+
+def _round_things(world: World, t_s: float) -> list[tuple[Cylinder, bool]]:
+    """Every vertical cylinder to draw: the world's, then its actors' bodies (True: an actor, whose
+    texture moves with it)."""
+    return [(c, False) for c in world.cylinders] + [(a.body(t_s), True) for a in world.actors]
+
+
+def _cap_quad(cxy: tuple[float, float], r: float, z: float) -> list[list[float]]:
+    """The square a cylinder's end disc is inscribed in, counter-clockwise seen from above."""
+    return [[cxy[0] - r, cxy[1] - r, z], [cxy[0] + r, cxy[1] - r, z],
+            [cxy[0] + r, cxy[1] + r, z], [cxy[0] - r, cxy[1] + r, z]]
+
+
+def _face_frame(corners: np.ndarray, outward=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Unit normal (turned to ``outward`` when given) and texture axes of a planar quad."""
+    eu = corners[1] - corners[0]
+    ev = corners[3] - corners[0]
+    n = np.cross(eu, ev)
+    n /= np.linalg.norm(n)
+    if outward is not None and np.dot(n, outward) < 0:
+        n = -n
+    return n, eu / np.linalg.norm(eu), ev / np.linalg.norm(ev)
+
+
+def _build_faces(world: World, materials: list[str], round_things: list[tuple[Cylinder, bool]],
+                 caps: dict[int, list[tuple[int, float]]]) -> _Faces:
+    """Every planar face; ``caps`` gets, per index into ``round_things``, its end discs' (row, z)."""
     rows: list[dict] = []
 
     def add(corners, texture: str, seed: int, index: int, one_sided: bool, outward=None,
             disc: bool = False, shiny: float = -1.0, owner: str = "") -> None:
         corners = np.asarray(corners, dtype=float)
-        eu = corners[1] - corners[0]
-        ev = corners[3] - corners[0]
-        n = np.cross(eu, ev)
-        n /= np.linalg.norm(n)
-        if outward is not None and np.dot(n, outward) < 0:
-            n = -n
-        rows.append(dict(corners=corners, normal=n, axis_u=eu / np.linalg.norm(eu),
-                         axis_v=ev / np.linalg.norm(ev), offset_uv=_uv_offset(seed, index),
+        n, axis_u, axis_v = _face_frame(corners, outward)
+        rows.append(dict(corners=corners, normal=n, axis_u=axis_u, axis_v=axis_v, offset_uv=_uv_offset(seed, index),
                          one_sided=one_sided, disc=disc, material=_material_slot(materials, texture),
                          shiny=shiny, owner=owner))
 
@@ -572,16 +675,15 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
             add([[p[0], p[1], z0] for p in xy], box.texture, box.texture_seed, 5, True,
                 outward=[0, 0, -1], owner=box.name)
 
-    for cyl in world.cylinders:
+    for j, (cyl, _) in enumerate(round_things):
         cxy, r = cyl.centre_xy, cyl.radius_m
         if r < THIN_CAP_RADIUS_M:
             continue  # a leg's end is a few pixels at most, and under a seat or a table top
         for z, up, k in ((cyl.z_max_m, 1, 0), (cyl.z_min_m, -1, 1)):
             if up < 0 and z <= 1e-6:
                 continue
-            quad = [[cxy[0] - r, cxy[1] - r, z], [cxy[0] + r, cxy[1] - r, z],
-                    [cxy[0] + r, cxy[1] + r, z], [cxy[0] - r, cxy[1] + r, z]]
-            add(quad, cyl.texture, cyl.texture_seed, 10 + k, True, outward=[0, 0, up], disc=True,
+            caps.setdefault(j, []).append((len(rows), z))
+            add(_cap_quad(cxy, r, z), cyl.texture, cyl.texture_seed, 10 + k, True, outward=[0, 0, up], disc=True,
                 owner=cyl.name)
 
     for k, patch in enumerate(world.shiny):
@@ -605,13 +707,20 @@ def _build_faces(world: World, materials: list[str]) -> _Faces:
                   owner=[r["owner"] for r in rows])
 
 
-def _build_cylinders(world: World, materials: list[str]) -> list[dict]:
+def _build_cylinders(materials: list[str], round_things: list[tuple[Cylinder, bool]]) -> list[dict]:
+    """The sides of the vertical cylinders, drawn by :meth:`Renderer._cast_cylinder`."""
     out = []
-    for k, cyl in enumerate(world.cylinders):
-        cxy, r = cyl.centre_xy, cyl.radius_m
+    for k, (cyl, anchored) in enumerate(round_things):
+        # A world cylinder's texture is fixed in the room; an actor's travels with it, whatever its index.
         out.append(dict(
-            centre=cxy, radius=r, z0=cyl.z_min_m, z1=cyl.z_max_m,
-            bbox=np.array([[cxy[0] - r, cxy[1] - r, cyl.z_min_m], [cxy[0] + r, cxy[1] + r, cyl.z_max_m]]),
+            name=cyl.name, radius=cyl.radius_m, z0=cyl.z_min_m, z1=cyl.z_max_m, anchored=anchored,
+            **_cylinder_entry(cyl.centre_xy, cyl.radius_m, cyl.z_min_m, cyl.z_max_m, anchored),
             material=_material_slot(materials, cyl.texture), shade_normal=[0.0, -1.0, 0.0],
-            origin=[0.0, 0.0, 0.0], offset_uv=_uv_offset(cyl.texture_seed, 20 + k)))
+            offset_uv=_uv_offset(cyl.texture_seed, 20 if anchored else 20 + k)))
     return out
+
+
+def _cylinder_entry(cxy: tuple[float, float], r: float, z0: float, z1: float, anchored: bool) -> dict:
+    """The parts of a cylinder's entry that depend on where it stands."""
+    return dict(centre=cxy, bbox=np.array([[cxy[0] - r, cxy[1] - r, z0], [cxy[0] + r, cxy[1] + r, z1]]),
+                origin=[cxy[0], cxy[1], 0.0] if anchored else [0.0, 0.0, 0.0])

@@ -2,9 +2,10 @@
 
 A world file (YAML, ``sim/worlds/<name>.yaml``) describes a room in its own frame (x, y on the
 floor, z up, floor at z = 0): walls as polylines with a height, boxes and vertical cylinders,
-shiny patches (surfaces whose depth the D455 gets wrong, like the thesis' whiteboard), the
-robot's start pose and named goal points. Every value is checked before anything runs; a
-mistake raises :class:`WorldError` whose text is ``file:line:column: key: expected ..., got ...``.
+shiny patches (surfaces whose depth the D455 gets wrong, like the thesis' whiteboard), people
+walking a path (:class:`sim.actors.Actor`), the robot's start pose and named goal points. Every
+value is checked before anything runs; a mistake raises :class:`WorldError` whose text is
+``file:line:column: key: expected ..., got ...``.
 
 The map frame is the world frame moved so that the robot's start pose (x, y, yaw) is its origin
 (``T_world_map``); goals are written in the world frame and converted with :meth:`World.goals_map`.
@@ -21,7 +22,7 @@ import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from ruamel.yaml import YAML
@@ -34,6 +35,9 @@ from common.boundedfile import FileTooBig, NotARegularFile, read_bounded
 from common.geometry import make_transform, rot_z
 from common.gridmap import GridGeometry
 from common.yamlpos import byte_position, did_you_mean, mark_position, node_position, problem_position
+
+if TYPE_CHECKING:
+    from sim.actors import Actor
 
 WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
 WORLD_SUFFIXES = (".yaml", ".yml")
@@ -139,6 +143,7 @@ class World:
     cylinders: tuple[Cylinder, ...] = ()
     shiny: tuple[ShinyPatch, ...] = ()
     description: str = ""
+    actors: tuple[Actor, ...] = ()  # people walking; placed at a sim time (Actor.position)
 
     @property
     def shiny_patches(self) -> tuple[ShinyPatch, ...]:
@@ -160,11 +165,12 @@ class World:
         return out
 
     def occupancy(self, geometry: GridGeometry, z_min_m: float = 0.05,
-                  z_max_m: float = 1.0) -> np.ndarray:
+                  z_max_m: float = 1.0, t_s: float = 0.0) -> np.ndarray:
         """True occupancy of the world in a map-frame grid: cells that any obstacle touches.
 
         Only obstacles with some part between ``z_min_m`` and ``z_max_m`` count (the thesis'
-        height band), so a desk top at 0.72 m counts and a ceiling lamp would not.
+        height band), so a desk top at 0.72 m counts and a ceiling lamp would not. Actors count
+        where they are at sim time ``t_s``.
         """
         rows, cols = np.indices(geometry.shape)
         mx, my = geometry.centre_of(rows, cols)
@@ -190,7 +196,7 @@ class World:
             reach = half * (abs(cb) + abs(sb))
             occupied |= (np.abs(lx) <= box.size_xy[0] / 2 + reach) & (
                 np.abs(ly) <= box.size_xy[1] / 2 + reach)
-        for cyl in self.cylinders:
+        for cyl in self.cylinders + tuple(actor.body(t_s) for actor in self.actors):
             if cyl.z_max_m < z_min_m or cyl.z_min_m > z_max_m:
                 continue
             dx = np.maximum(np.abs(wx - cyl.centre_xy[0]) - half, 0.0)
@@ -430,7 +436,7 @@ class _Parser:
         self.mapping(doc, "", {"name": False, "description": False, "size_m": True,
                                "ceiling_height_m": False, "seed": False, "start": True,
                                "goals": False, "walls": False, "boxes": False,
-                               "cylinders": False, "shiny": False})
+                               "cylinders": False, "shiny": False, "actors": False})
         name = self.text(doc, "name", "world", default=default_name)
         description = self.text(doc, "description", "world", default="")
         size = self.point(doc, "size_m", "size_m", positive=True)
@@ -515,10 +521,40 @@ class _Parser:
                                     self.number(m, "invalid_fraction", where, default=0.6,
                                                 minimum=0.0, maximum=1.0)))
 
+        taken = {obj.name: kind for kind, objs in (("wall", walls), ("box", boxes), ("cylinder", cylinders))
+                 for obj in objs}
         return World(name=name, path=self.path, size_xy_m=size, ceiling_height_m=ceiling,
                      seed=seed, start_pose=start, goals=goals, walls=tuple(walls),
                      boxes=tuple(boxes), cylinders=tuple(cylinders), shiny=tuple(shiny),
-                     description=description)
+                     description=description, actors=self.actors(doc, taken))
+
+    def actors(self, doc: CommentedMap, taken: dict[str, str]) -> tuple[Actor, ...]:
+        """People walking a path; each name is used by no other object, so a contact names one thing."""
+        from sim.actors import ACTOR_MODES, Actor  # sim.actors builds on this module's Cylinder
+
+        actors = []
+        for i, node in enumerate(self.sequence(doc, "actors")):
+            where = f"actors[{i}]"
+            m = self.mapping(node, where, {"name": False, "path": True, "speed_mps": True, "radius_m": False,
+                                           "height_m": False, "start_s": False, "mode": False, "texture": False},
+                             doc["actors"], i)
+            aname = self.text(m, "name", where, default=f"actor{i}")
+            if aname in taken:
+                raise self.fail(m, "name" if "name" in m else None, f"{where}.name",
+                                f"expected a name no other object has, '{aname}' is a {taken[aname]}'s")
+            taken[aname] = "actor"
+            path_node = m["path"]
+            if not isinstance(path_node, CommentedSeq) or len(path_node) < 2:
+                raise self.fail(m, "path", f"{where}.path",
+                                f"expected a list of at least 2 points [x, y], got {_show(path_node)}")
+            path = tuple(self.point(path_node, j, f"{where}.path[{j}]") for j in range(len(path_node)))
+            actors.append(Actor(aname, path, self.number(m, "speed_mps", where, minimum=0.0, strict_min=True),
+                                self.number(m, "radius_m", where, default=0.25, minimum=0.0, strict_min=True),
+                                self.number(m, "height_m", where, default=1.7, minimum=0.0, strict_min=True),
+                                self.number(m, "start_s", where, default=0.0, minimum=0.0),
+                                self.text(m, "mode", where, default="once", choices=ACTOR_MODES),
+                                self.text(m, "texture", where, default="fabric", choices=TEXTURES)))
+        return tuple(actors)
 
 
 def _surface_seed(world_seed: int, surface_name: str) -> int:

@@ -83,7 +83,7 @@ def test_worlds_robot_config_and_missions_suggest_alike(tmp_path: Path) -> None:
     with pytest.raises(WorldError) as caught:
         load_world(world)
     assert str(caught.value).endswith(":3:1: nmae: unknown key, expected one of name, description, size_m, "
-                                      "ceiling_height_m, seed, start, goals, walls, boxes, cylinders, shiny; "
+                                      "ceiling_height_m, seed, start, goals, walls, boxes, cylinders, shiny, actors; "
                                       "did you mean 'name'?")
     with pytest.raises(RobotConfigError) as caught:
         parse_robot_config("camera:\n  widht: 640\n", "r.yaml")
