@@ -39,6 +39,7 @@ from executive.runtime import Executive
 from perception.core import PerceptionConfig
 from perception.pipeline import PerceptionPipeline
 from robot.arbiter import Arbiter
+from sim.faults import RunFaults
 from sim.node import SimCore, Truth, clock_tick, robot_state_msg, truth_to_msg
 from sim.world import load_world
 from skills.planning.kernels import implementation as planner_searches
@@ -97,6 +98,9 @@ class ScenarioConfig:
     grid_period_s: float = 1.5
     bus: BusConfig | None = None
     publish: bool = True  # also put every message on the Zenoh bus
+    # Called after each simulator step, before perception sees the frame: scenario events
+    # (scenarios/events.py) change the world and inject faults (runner.faults) from here.
+    step_hooks: tuple[Callable[["ScenarioRunner", Truth], None], ...] = ()
 
 
 @dataclass
@@ -125,6 +129,7 @@ class Summary:
     recording: str | None = None
     picture: str | None = None
     safety_violations: list[str] = field(default_factory=list)
+    faults: dict[str, int] = field(default_factory=dict)  # messages dropped and delayed per topic (sim/faults.py)
 
     @property
     def collisions(self) -> int:
@@ -175,11 +180,14 @@ class ScenarioRunner:
             D455_640x480.scaled(config.width, config.height)
         self.clock = SimClock(0)
         self.sim = SimCore(self.world, intrinsics=intr, seed=config.seed, start_ns=0)
-        self.pipeline = PerceptionPipeline(config.pose_source, PerceptionConfig(
-            integrate_every=config.integrate_every, publish_period_s=config.grid_period_s))
+        self.pipeline = self._new_pipeline()
         self.executive = Executive(self.mission, control_period_s=PERIOD_S)
         self.collector = InputCollector()
         self.arbiter = Arbiter()
+        self.faults = RunFaults()
+        self.last_status: m.MissionStatus | None = None  # the executive's latest, for step hooks
+        # Called with (topic, message, sim time ns) for every message as it reaches the bus.
+        self.listeners: list[Callable[[str, object, int], None]] = []
         self.history = History()
         self.auditor = SafetyAuditor()  # skills.safety_rules, fed every audited message as published
         self.bus = Bus(config.bus or BusConfig())
@@ -205,7 +213,37 @@ class ScenarioRunner:
         if config.publish:  # `sk8o mission` reaches a sim as it reaches `sk8o run`
             self.nodes["executive"].subscribe("executive/command", self._on_command)
 
+    def _new_pipeline(self) -> PerceptionPipeline:
+        return PerceptionPipeline(self.cfg.pose_source, PerceptionConfig(
+            integrate_every=self.cfg.integrate_every, publish_period_s=self.cfg.grid_period_s))
+
+    def _restart(self, node: str) -> None:
+        """A node comes back as a new process would: everything it knew is gone."""
+        if node == "perception":
+            self.pipeline = self._new_pipeline()
+        elif node == "executive":
+            self.executive = Executive(self.mission, control_period_s=PERIOD_S)
+            self.collector = InputCollector()
+        elif node == "arbiter":
+            self.arbiter = Arbiter()
+
+    def publish_log(self, line: Log, now_ns: int) -> None:
+        """A line on the bus's `log` from the simulation itself (a scenario event, a contact)."""
+        self._publish("sim", "log", line, now_ns)
+
+    def operator(self, command: m.OperatorCommand) -> None:
+        """An operator command as `sk8o mission` sends it, delivered to the executive's next tick."""
+        now = self.clock.now_ns()
+        command.timestamp.FromNanoseconds(now)
+        seq = self.nodes["sim"].publish("executive/command", command, now)
+        self.collector.offer(Received("executive/command", command, now, seq, command.sender or "operator"))
+        self._heard("executive/command", command, now)
+
     # --- plumbing ---------------------------------------------------------------------------------
+    def _heard(self, topic: str, msg: object, now_ns: int) -> None:
+        for listener in self.listeners:
+            listener(topic, msg, now_ns)
+
     def _on_command(self, received: Received) -> None:
         """An operator command from the bus (a Zenoh thread): recorded as received, with its sender's
         stamp and sequence (taps only see what the runner publishes), then applied by the next tick.
@@ -222,11 +260,31 @@ class ScenarioRunner:
             self.writer.write(topic, payload, self.clock.now_ns(), stamp_ns, seq)
 
     def _publish(self, node: str, topic: str, msg, stamp_ns: int, to_executive: bool = False) -> None:
+        """Send a node's message, through the faults of the run (dead, skewed, dropped, delayed)."""
+        now = self.clock.now_ns()
+        if not self.faults.alive(node):
+            return
+        skew = self.faults.skew_ns(node, now)
+        if skew:  # never before the sim clock's zero: stamps (and MCAP's publish times) are unsigned
+            msg = _skewed(msg, skew)
+            stamp_ns = max(0, stamp_ns + skew)
+        if self.faults.route(node, topic, msg, stamp_ns, to_executive, now):
+            self._deliver(node, topic, msg, stamp_ns, to_executive)
+
+    def _deliver(self, node: str, topic: str, msg, stamp_ns: int, to_executive: bool) -> None:
+        now = self.clock.now_ns()
         seq = self.nodes[node].publish(topic, msg, stamp_ns)
         if topic in AUDITED_TOPICS:
-            self.auditor.offer(topic, msg, self.clock.now_ns())
+            self.auditor.offer(topic, msg, now)
         if to_executive:
             self.collector.offer(Received(topic, msg, stamp_ns, seq, node))
+        # What the arbiter hears of SLAM, as its bus node does (robot/arbiter.py ArbiterNode).
+        if topic == "slam/pose":
+            self.arbiter.on_pose(now, msg.timestamp.ToNanoseconds())
+        elif topic == "slam/tracking":
+            self.arbiter.on_tracking(now, msg.state in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED))
+        if self.listeners:
+            self._heard(topic, msg, now)
 
     def _publish_clock(self) -> None:
         """The bus's time base for a recorder or viewer elsewhere (bus/bus_time.py), before anything
@@ -303,7 +361,13 @@ class ScenarioRunner:
             self._publish_clock()
             t_s = now / 1e9
             frame_no += 1
-            if any(c.active(t_s, truth.robot_map[:2]) for c in covers):
+            for held in self.faults.due(now):  # delayed messages whose time has come
+                self._deliver(held.node, held.topic, held.msg, held.stamp_ns, held.to_executive)
+            for hook in cfg.step_hooks:
+                hook(self, truth)
+            for role in self.faults.take_restarted():
+                self._restart(role)
+            if any(c.active(t_s, truth.robot_map[:2]) for c in covers) or self.faults.covered(now):
                 frame = RgbdFrame(np.zeros_like(frame.colour), np.zeros_like(frame.depth_mm),
                                   frame.intrinsics, frame.stamp_ns, frame.frame_index)
             self._camera(frame, frame_no, now)
@@ -318,44 +382,63 @@ class ScenarioRunner:
                 contacts = truth.contacts
                 stop_ns = end_ns if stop_ns is None else stop_ns
 
-            out = self.pipeline.process(frame, truth.T_map_camera)
-            if out.floor is not None:
-                self._publish("perception", "perception/floor", out.floor, now, True)
-            tracking_ok = out.tracking.state in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED)
-            if out.pose is not None:
-                self._publish("perception", "slam/pose", out.pose, now, True)
-                self.arbiter.on_pose(now, out.pose.timestamp.ToNanoseconds())
-                self.history.estimate_xy.append((out.pose.robot.x_m, out.pose.robot.y_m))
-            # Every frame yields a pose or a tracking status: the arbiter hears SLAM is alive.
-            if out.tracking_changed or out.pose is None or now - last_tracking_pub_ns >= 1e9:
-                self._publish("perception", "slam/tracking", out.tracking, now, True)
-                self.arbiter.on_tracking(now, tracking_ok)
-                last_tracking_pub_ns = now
+            if self.faults.alive("perception"):
+                out = self.pipeline.process(frame, truth.T_map_camera)
+                if out.floor is not None:
+                    self._publish("perception", "perception/floor", out.floor, now, True)
+                tracking_ok = out.tracking.state in (m.TrackingStatus.OK, m.TrackingStatus.RELOCALISED)
+                if out.pose is not None:
+                    self._publish("perception", "slam/pose", out.pose, now, True)
+                    self.history.estimate_xy.append((out.pose.robot.x_m, out.pose.robot.y_m))
+                # Every frame yields a pose or a tracking status: the arbiter hears SLAM is alive.
+                if out.tracking_changed or out.pose is None or now - last_tracking_pub_ns >= 1e9:
+                    self._publish("perception", "slam/tracking", out.tracking, now, True)
+                    last_tracking_pub_ns = now
+                tracking = out.tracking
+                if now >= next_grid_ns:
+                    self._publish("perception", "map/grid", self.pipeline.core.grid_message(now), now, True)
+                    self._publish("perception", "perception/status", self.pipeline.core.status_message(now), now,
+                                  True)
+            else:  # nothing of SLAM's or the map's reaches anyone: the arbiter's pose gate stops the robot
+                tracking_ok = False
+                tracking = _SILENT
             if now >= next_grid_ns:
                 next_grid_ns += int(cfg.grid_period_s * 1e9)
-                self._publish("perception", "map/grid", self.pipeline.core.grid_message(now), now, True)
-                self._publish("perception", "perception/status", self.pipeline.core.status_message(now), now,
-                              True)
 
-            result = self.executive.tick(self.collector.take(now))
-            self.exec_out.publish(result)
-            self.auditor.offer("executive/status", result.status, now)
-            for request in result.outputs.perception:
-                self.pipeline.control(request)
-            for path in result.outputs.paths:
-                if path.ok:
-                    self.history.paths.append(np.array([(p.x, p.y) for p in path.points]))
-
-            frame_ns = result.command.frame_stamp.ToNanoseconds() if result.command.HasField("frame_stamp") else 0
-            self.arbiter.on_auto(result.command, now, frame_ns)
-            o = self.arbiter.output(now)
-            # robot.arbiter.Mode's values are MotorCommand.Mode's
-            motor = m.MotorCommand(speed_mps=o.speed_mps, yaw_rate_rps=o.yaw_rate_rps,
-                                   mode=cast("m.MotorCommand.Mode", int(o.mode)), reason=o.reason, limited=o.limited)
-            motor.timestamp.FromNanoseconds(now)
-            if o.frame_stamp_ns:
-                motor.frame_stamp.FromNanoseconds(o.frame_stamp_ns)
-            self._publish("arbiter", "cmd/motors", motor, now)
+            if self.faults.alive("executive"):
+                result = self.executive.tick(self.collector.take(now))
+                self.last_status = result.status
+                self.exec_out.publish(result)
+                self.auditor.offer("executive/status", result.status, now)
+                if self.listeners:  # what the executive node published this tick, in its order
+                    for path in result.outputs.paths:
+                        self._heard("plan/path", path, now)
+                    for request in result.outputs.perception:
+                        self._heard("perception/control", request, now)
+                    self._heard("cmd/auto", result.command, now)
+                    self._heard("executive/tree", result.snapshot, now)
+                    self._heard("executive/status", result.status, now)
+                for request in result.outputs.perception:
+                    if self.faults.alive("perception"):
+                        self.pipeline.control(request)
+                for path in result.outputs.paths:
+                    if path.ok:
+                        self.history.paths.append(np.array([(p.x, p.y) for p in path.points]))
+                frame_ns = result.command.frame_stamp.ToNanoseconds() if result.command.HasField("frame_stamp") \
+                    else 0
+                self.arbiter.on_auto(result.command, now, frame_ns)
+            if self.faults.alive("arbiter"):
+                o = self.arbiter.output(now)
+                # robot.arbiter.Mode's values are MotorCommand.Mode's
+                motor = m.MotorCommand(speed_mps=o.speed_mps, yaw_rate_rps=o.yaw_rate_rps,
+                                       mode=cast("m.MotorCommand.Mode", int(o.mode)), reason=o.reason,
+                                       limited=o.limited)
+                motor.timestamp.FromNanoseconds(now)
+                if o.frame_stamp_ns:
+                    motor.frame_stamp.FromNanoseconds(o.frame_stamp_ns)
+                self._publish("arbiter", "cmd/motors", motor, now)
+            else:  # no cmd/motors: the motor board's watchdog holds the wheels at zero
+                motor = m.MotorCommand()
             if now >= next_diagnostics_ns:  # each node's counters, 1 Hz of sim time, as live nodes do
                 next_diagnostics_ns += nanoseconds(DIAGNOSTICS_PERIOD_S)
                 for node in self.nodes.values():
@@ -365,8 +448,8 @@ class ScenarioRunner:
                 lost_s += PERIOD_S
             if not self.pipeline.core.mapping_enabled:
                 paused_s += PERIOD_S
-            if self.status_cb is not None:
-                self.status_cb(self._status_line(t_s, result.status, out.tracking))
+            if self.status_cb is not None and self.last_status is not None:
+                self.status_cb(self._status_line(t_s, self.last_status, tracking))
             if cfg.realtime:
                 time.sleep(max(0.0, PERIOD_S - (time.perf_counter() - step_wall)))
             if stop_ns is not None and now >= stop_ns:
@@ -409,7 +492,7 @@ class ScenarioRunner:
                     contact_time_s=self.history.contact_time_s, contact_obstacle=first.obstacle if first else "",
                     contact_xy=(round(first.x_m, 3), round(first.y_m, 3)) if first else None,
                     pose_source=self.cfg.pose_source, resolution=f"{self.cfg.width}x{self.cfg.height}",
-                    recording=self.cfg.record, safety_violations=violations)
+                    recording=self.cfg.record, safety_violations=violations, faults=self.faults.counts())
         return s
 
     def close(self) -> None:
@@ -418,6 +501,19 @@ class ScenarioRunner:
         for node in self.nodes.values():
             node.close()
         self.bus.close()
+
+
+_SILENT = m.TrackingStatus(state=m.TrackingStatus.LOST, reason="perception is not running")
+
+
+def _skewed(msg, skew_ns: int):
+    """A copy of ``msg`` whose ``timestamp`` is ``skew_ns`` off (a node whose clock is wrong)."""
+    if not msg.DESCRIPTOR.fields_by_name.get("timestamp") or not msg.HasField("timestamp"):
+        return msg
+    out = type(msg)()
+    out.CopyFrom(msg)
+    out.timestamp.FromNanoseconds(max(0, msg.timestamp.ToNanoseconds() + skew_ns))
+    return out
 
 
 def run_scenario(config: ScenarioConfig, status: Callable[[str], None] | None = None) -> tuple[Summary, ScenarioRunner]:
