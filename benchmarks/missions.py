@@ -1,10 +1,11 @@
-"""Every scenario with the full stack (SLAM pose) at 640x480, then the stack's speed run alone.
+"""Every shipped scenario with the full stack (SLAM pose) at 640x480, then the stack's speed run alone.
 
-Prints, per scenario: result, whether that is what the scenario expects, mission time, minimum clearance
-(beyond the footprint), contacts, safety violations and the speed in x real time. The scenarios run two
-at a time (this machine has 2 cores; each run is one process: render, SLAM, mapping, executive, arbiter,
-dynamics), so their speed column is under load; the thesis scenario then runs alone at 640x480 and at
-320x240 for the speed figures of the last line.
+The scenarios are missions/scenarios/*.yaml run as `sk8o test` runs them (scenarios/suite.py), but all
+at the thesis' resolution on the SLAM pose; "as expected" is the scenario file's own verdict (its
+`expect:`, zero contact, a clean safety audit). Prints per run: verdict, result, mission time, minimum
+clearance (beyond the footprint), contacts, safety violations and the speed in x real time. The runs go
+two at a time (2 cores; each is one process), so their speed column is under load; the thesis scenario
+then runs alone at 640x480 and at 320x240 for the speed figures of the last line.
 Run: python3 benchmarks/missions.py [--only NAME ...] [-j N]
 """
 
@@ -12,68 +13,54 @@ from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from bus import BusConfig  # noqa: E402
-from sim.scenario import CameraCover, CameraCoverNear, ScenarioConfig, run_scenario  # noqa: E402
+from scenarios.expand import RunOptions  # noqa: E402
+from scenarios.suite import load_suite, run_suite  # noqa: E402
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "missions" / "scenarios"
-# Scenarios whose right outcome is a clean failure, and the words the reason must contain.
-EXPECT_FAILURE = {"unreachable": "no path", "closed_pen": "no path"}
-# camera_covered: the lens covered for 2 s mid-drive; wall_facing: for 12 s (longer than the tracking guard
-# waits) as the robot enters the plain alcove, so recovery must back up on odometry.
-COVERS = {"camera_covered": (CameraCover(15.0, 2.0),), "wall_facing": (CameraCoverNear(4.9, 0.0, 0.3, 12.0),)}
-
-
-def run(name: str, width: int = 640, height: int = 480):
-    cfg = ScenarioConfig(str(SCENARIOS / f"{name}.yaml"), width=width, height=height, pose_source="slam",
-                         covers=COVERS.get(name, ()), max_sim_s=240.0, publish=False,
-                         bus=BusConfig(multicast_scouting=False, gossip_scouting=False))
-    summary, _ = run_scenario(cfg)
-    return name, summary
-
-
-def as_expected(name: str, s) -> bool:
-    if s.contacts or s.safety_violations:
-        return False
-    if name in EXPECT_FAILURE:
-        return s.result == "failed" and EXPECT_FAILURE[name] in s.reason
-    return s.success
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--only", nargs="*", help="scenario names (default: all)")
-    parser.add_argument("-j", "--jobs", type=int, default=2, help="scenarios run at once (default 2)")
+    parser.add_argument("-j", "--jobs", type=int, default=2, help="runs at once (default 2)")
     args = parser.parse_args()
-    names = args.only or sorted(p.stem for p in SCENARIOS.glob("*.yaml"))
+    specs = load_suite([SCENARIOS], RunOptions(resolution=(640, 480), pose_source="slam")).specs
+    if args.only:
+        specs = [s for s in specs if s.scenario in args.only]
     t0 = time.perf_counter()
-    rows = []
-    with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        for name, s in pool.map(run, names):
-            ok = as_expected(name, s)
-            rows.append((name, s, ok))
-            print(f"  {name}: {s.result} ({s.reason[:90]})", flush=True)
-    _, alone = run("thesis_lab")
-    _, fast = run("thesis_lab", 320, 240)
-    print(f"\n{'scenario':<16} {'result':<10} {'as expected':<11} {'time s':>7} {'clear m':>8} "
+    with tempfile.TemporaryDirectory() as out:
+        def show(r):
+            print(f"  {r.run_id}: {r.outcome} ({(r.failures or [r.summary.get('reason', '')])[0][:90]})", flush=True)
+
+        rows = run_suite(specs, Path(out), jobs=max(1, args.jobs), on_result=show)
+        thesis = load_suite([SCENARIOS / "thesis_lab.yaml"],
+                            RunOptions(resolution=(640, 480), pose_source="slam")).specs
+        (alone,) = run_suite(thesis, Path(out) / "alone")
+        fast_spec = load_suite([SCENARIOS / "thesis_lab.yaml"], RunOptions(resolution=(320, 240), pose_source="slam"))
+        (fast,) = run_suite(fast_spec.specs, Path(out) / "fast")
+    print(f"\n{'run':<22} {'verdict':<8} {'result':<10} {'time s':>7} {'clear m':>8} "
           f"{'contact':>7} {'unsafe':>6} {'x real':>7}")
-    for name, s, ok in rows:
-        print(f"{name:<16} {s.result:<10} {'yes' if ok else 'NO':<11} {s.sim_time_s:>7.1f} "
-              f"{s.min_clearance_m:>8.2f} {s.contacts:>7} {len(s.safety_violations):>6} {s.speed_x_realtime:>7.2f}")
-    print(f"(scenarios {args.jobs} at a time; {time.perf_counter() - t0:.0f} s in all)")
-    expected = sum(1 for r in rows if r[2])
-    contacts = sum(r[1].contacts for r in rows)
-    clearance = min(r[1].min_clearance_m for r in rows)
-    unsafe = sum(len(r[1].safety_violations) for r in rows)
+    for r in rows:
+        s = r.summary
+        unsafe_n = len(s.get("safety_violations", []))
+        print(f"{r.run_id[:22]:<22} {r.outcome:<8} {s.get('result', '-'):<10} {s.get('sim_time_s') or 0:>7.1f} "
+              f"{s.get('min_clearance_m') or 0:>8.2f} {s.get('contacts', 0):>7} {unsafe_n:>6} "
+              f"{s.get('speed_x_realtime') or 0:>7.2f}")
+    print(f"(runs {args.jobs} at a time; {time.perf_counter() - t0:.0f} s in all)")
+    expected = sum(r.passed for r in rows)
+    contacts = sum(r.summary.get("contacts", 0) for r in rows)
+    clearance = min((r.summary.get("min_clearance_m") or 0.0) for r in rows) if rows else 0.0
+    unsafe = sum(len(r.summary.get("safety_violations", [])) for r in rows)
     print(f"missions {expected}/{len(rows)} as expected (goal all) | contacts {contacts} (goal 0) | "
           f"min clearance {clearance:.2f} m (goal >= 0.05) | unsafe commands {unsafe} (goal 0) | "
-          f"640x480 alone {alone.speed_x_realtime:.2f}x real time (goal >= 1) | "
-          f"320x240 {fast.speed_x_realtime:.2f}x (goal >= 3)")
+          f"640x480 alone {alone.summary.get('speed_x_realtime', 0):.2f}x real time (goal >= 1) | "
+          f"320x240 {fast.summary.get('speed_x_realtime', 0):.2f}x (goal >= 3)")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """What the Foxglove channels cost a recording: size per minute and the recorder's CPU, side by side.
 
-The thesis scenario (missions/scenarios/thesis_lab.yaml, 640x480, SLAM) runs twice in lockstep with
+The thesis scenario (missions/reach_goal.yaml in the lab, 640x480, SLAM) runs twice in lockstep with
 the settings `sk8o sim` records with (one raw camera frame a second): once with the Foxglove channels
 derived beside sk8o's messages (common/foxglove_channels.py: transforms, poses, markers, JPEG colour
 at 5 Hz and raw depth at 1 Hz, calibration, the tree as text), once raw only (`--raw-only`). The decisions are
@@ -27,7 +27,7 @@ from bus.config import BusConfig  # noqa: E402
 from common.recording import McapRecordingWriter, read_messages  # noqa: E402
 from sim.scenario import ScenarioConfig, run_scenario  # noqa: E402
 
-MISSION = REPO / "missions" / "scenarios" / "thesis_lab.yaml"
+MISSION = REPO / "missions" / "reach_goal.yaml"  # the lab and the thesis goal by default (thesis_lab)
 GROWTH_GOAL_X = 2.0  # the Foxglove channels at most double the file
 
 

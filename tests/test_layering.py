@@ -11,7 +11,8 @@ import pytest
 
 from tests.conftest import REPO, python_env
 
-PACKAGES = ("bus_schemas", "common", "bus", "perception", "skills", "sim", "robot", "executive", "debug", "sk8o")
+PACKAGES = ("bus_schemas", "common", "bus", "perception", "skills", "sim", "robot", "executive", "debug", "scenarios",
+            "sk8o")
 
 # What each package may import (besides itself and third-party code). The transport modules of the
 # algorithm packages (their bus nodes) are listed apart: they are the only ones that may use `bus`.
@@ -25,6 +26,8 @@ ALLOWED = {
     "robot": {"bus_schemas", "common", "bus", "skills"},
     "executive": {"bus_schemas", "common", "skills", "sim"},
     "debug": {"bus_schemas", "common", "skills", "executive", "perception", "sim", "bus"},
+    # Scenario testing sits on the whole lockstep stack (sim.scenario) and the recording audit (debug).
+    "scenarios": {"bus_schemas", "common", "bus", "skills", "executive", "perception", "sim", "robot", "debug"},
     "sk8o": set(PACKAGES),
 }
 NODE_MODULES = {  # the bus adapters of pure cores: they may import the transport

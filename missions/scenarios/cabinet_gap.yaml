@@ -1,87 +1,14 @@
-# yaml-language-server: $schema=../mission.schema.json
+# yaml-language-server: $schema=../../scenarios/scenario.schema.json
 # Scenario: a narrow gap between tall cabinets with a turn right after it.
-# The default mission's tree (missions/reach_goal.yaml) in world 'cabinet_gap'.
-mission:
+scenario:
   name: cabinet_gap
   description: through a 0.8 m gap between tall cabinets and round the next cabinet right after it
-  world: cabinet_gap
-
+mission: ../reach_goal.yaml
+world: cabinet_gap
 parameters:
-  goal:
-    type: point2
-    default: {x: 4.0, y: -1.5}
-    doc: goal in the map frame (x forward from the start pose, y left), metres
-  max_speed_mps:
-    type: float
-    default: 0.25
-    min: 0.0
-    max: 0.25
-    doc: forward speed at zero heading error
-  attempts:
-    type: int
-    default: 3
-    min: 1
-    max: 20
-    doc: drives tried in all, with recovery between them
-  pause_yaw_rate_dps:
-    type: float
-    default: 45.0
-    min: 1.0
-    max: 360.0
-    doc: yaw rate above which mapping pauses and replanning is held (SLAM blurs)
-  replan_period_s: 1.5
-  mapping_duration_s: 7.5
-
-subtrees:
-  recover:
-    description: Nav2-style recovery between drive attempts; each action may fail without ending the recovery.
-    tree:
-      sequence:
-        name: recover
-        children:
-          - force_success: {child: {back_up: {distance_m: 0.3}}}
-          - force_success: {child: {clear_local_map: {radius_m: 0.8}}}
-          - wait: {duration_s: 2.0}
-          - force_success: {child: {rotate_in_place: {towards: goal}}}
-
-tree:
-  sequence:
-    name: reach goal
-    children:
-      - initialise_floor_plane: {timeout_s: 10.0}
-      - map_while_stationary: {duration_s: $mapping_duration_s}
-      - set_goal: {goal: $goal}
-      - recovery:
-          name: drive with recovery
-          attempts: $attempts
-          child:
-            sequence:
-              name: plan and drive
-              children:
-                - plan: {planner: bfs}
-                - guard:
-                    name: stop on tracking loss
-                    condition:
-                      stop_on_tracking_loss: {stale_after_s: 0.3, relocalise_timeout_s: 5.0}
-                    child:
-                      parallel:
-                        name: drive to goal
-                        policy: success_on_one
-                        children:
-                          - guard:
-                              name: pause on excessive rate
-                              condition:
-                                pause_on_excessive_rate: {max_yaw_rate_dps: $pause_yaw_rate_dps, max_pitch_rate_dps: 30.0}
-                              child:
-                                replan: {period_s: $replan_period_s, margin_m: 0.3}
-                          - sequence:
-                              name: follow until reached
-                              children:
-                                - follow_carrot:
-                                    lookahead_m: 0.5
-                                    max_speed_mps: $max_speed_mps
-                                    max_yaw_rate_dps: 30.0
-                                    tolerance_m: 0.15
-                                - goal_reached: {tolerance_m: 0.15}
-          recovery: recover
-      - log: {message: goal reached}
+  goal: {x: 4.0, y: -1.5}
+run: {pose_source: truth, max_sim_s: 200}
+expect:
+  result: succeeded
+  distance_to_goal_m: 0.2
+  min_clearance_m: 0.05

@@ -1,4 +1,4 @@
-"""`sk8o schema`: the JSON Schema of mission files, generated from the skill registry, for editors."""
+"""`sk8o schema`: the JSON Schema of mission files (generated from the skill registry) or of scenario files."""
 
 from __future__ import annotations
 
@@ -13,9 +13,11 @@ __all__ = ["register", "run"]
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     parser = subparsers.add_parser(
-        "schema", help="write the mission JSON Schema",
+        "schema", help="write the mission (or scenario) JSON Schema",
         description="Write the JSON Schema of mission files (generated from the skill registry), so "
-                    "editors can autocomplete skills and parameters. Without -o it prints to stdout.")
+                    "editors can autocomplete skills and parameters; with --scenario, that of scenario "
+                    "files (`sk8o test`). Without -o it prints to stdout.")
+    parser.add_argument("--scenario", action="store_true", help="the scenario file schema instead")
     parser.add_argument("-o", "--output", metavar="FILE", help="write the schema to FILE")
     parser.add_argument("--check", metavar="FILE",
                         help="exit 1 if FILE differs from the generated schema (for CI)")
@@ -23,7 +25,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    text = mission_schema_text()
+    if args.scenario:
+        from scenarios.schema import scenario_schema_text
+
+        text = scenario_schema_text()
+    else:
+        text = mission_schema_text()
     if args.check:
         try:
             current = Path(args.check).read_text(encoding="utf-8")
@@ -31,7 +38,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"sk8o schema: cannot read {args.check}: {exc}", file=sys.stderr)
             return 2
         if current != text:
-            print(f"{args.check} is out of date; regenerate it with: sk8o schema -o {args.check}",
+            flag = " --scenario" if args.scenario else ""
+            print(f"{args.check} is out of date; regenerate it with: sk8o schema{flag} -o {args.check}",
                   file=sys.stderr)
             return 1
         print(f"{args.check}: up to date")

@@ -152,6 +152,7 @@ def run(args: argparse.Namespace) -> int:
     line.done()
     if record is not None:
         summary.picture = _picture(record)
+        _audit(summary, record)
     if args.json:
         print(json.dumps(summary.to_dict()))
     else:
@@ -208,6 +209,15 @@ def _run_processes(args: argparse.Namespace) -> int:
     else:
         print(format_distributed(summary))
     return 0 if summary.success else 1
+
+
+def _audit(summary, record: Path) -> None:
+    """The recording's safety audit, the one `sk8o check` prints, joins the in-run auditor's findings:
+    what the file shows is what anyone checking it later will see."""
+    from debug.check import check_recording
+
+    audited = check_recording(record)
+    summary.safety_violations = list(dict.fromkeys([*summary.safety_violations, *audited.violations]))
 
 
 def _picture(record: Path) -> str | None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -18,6 +19,9 @@ from executive.mission import load_mission
 from executive.mission.worlds import mission_world
 from robot.distributed import DistributedConfig, DistributedRun
 from robot.topology import ROLES
+from scenarios.execute import run_inputs
+from scenarios.expand import expand
+from scenarios.loader import load_scenario
 from tests.conftest import REPO, python_env
 from tests.robot.lcm_kit import LcmCollector, check_lcm_loopback, private_lcm_url
 
@@ -104,9 +108,12 @@ def test_a_scenario_run_as_processes_has_the_lockstep_outcome(tmp_path, scenario
     """The lockstep suite's expectations (tests/scenarios), on the process topology (about 1.5 min each)."""
     url = private_lcm_url()
     check_lcm_loopback(url)
-    mission = REPO / "missions" / "scenarios" / f"{scenario}.yaml"
+    (spec,) = expand(load_scenario(REPO / "missions" / "scenarios" / f"{scenario}.yaml"))
+    inputs = run_inputs(spec, tmp_path)
+    mission = Path(inputs.mission)
     cfg = DistributedConfig(mission=mission, record=tmp_path / "run.mcap", width=320, height=240, max_time_s=240.0,
-                            lcm_url=url, world=mission_world(load_mission(mission)) or "lab")
+                            lcm_url=url, overrides=inputs.overrides,
+                            world=inputs.world or mission_world(load_mission(mission)) or "lab")
     summary = DistributedRun(cfg).run()
     assert summary.success, (summary.result, summary.reason, summary.logs)
     assert summary.contacts == 0 and not summary.safety_violations, summary.safety_violations[:3]

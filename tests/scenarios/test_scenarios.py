@@ -1,107 +1,101 @@
-"""The scenario suite: whole missions in lockstep simulation, full stack, recorded and checked.
+"""The project's own scenarios, run by the product: `sk8o test missions/scenarios --junit --report`.
 
-CI runs them at 320x240 (the renderer, mapping and SLAM at a quarter of the pixels) to stay inside
-the suite's time budget; the camera-covered scenario needs SLAM (tracking loss is a SLAM event), the
-others use the simulator's ground-truth pose so they test decisions, not perception. The full-
-resolution, SLAM-pose versions run with `python3 -m pytest -m slow tests/scenarios` and in
-`python3 benchmarks/missions.py`.
+The command runs every scenario file (two processes, 320x240, each file's own pose source: the
+simulator's truth for decisions, SLAM where the scenario is about tracking) and judges each run by its
+file's `expect:`, zero contact and a clean safety audit. These tests read what the command wrote: its
+exit status, the JUnit XML (one test per run, so a failing scenario is named with its failed
+expectations) and the HTML report, opened in headless Chromium. The full-resolution SLAM versions run
+with `python3 -m pytest -m slow tests/scenarios` and in `python3 benchmarks/missions.py`.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
 
 import pytest
 
-from bus import BusConfig
-from bus_schemas import sk8o_msgs_pb2 as m
-from common.recording import read_messages
-from sim.scenario import CameraCover, ScenarioConfig, run_scenario
-from tests.scenarios.safety import safety_violations
+from scenarios.expand import RunOptions
+from scenarios.suite import load_suite, run_suite
+from tests.conftest import REPO, python_env
 
-SCENARIOS = Path(__file__).resolve().parents[2] / "missions" / "scenarios"
-ISOLATED = BusConfig(multicast_scouting=False, gossip_scouting=False)
+SCENARIOS = REPO / "missions" / "scenarios"
+RUN_IDS = [spec.run_id for spec in load_suite([SCENARIOS]).specs]
 
 
-def _run(tmp_path, name: str, pose_source: str = "truth", resolution=(320, 240), covers=()):
-    record = tmp_path / f"{name}.mcap"
-    cfg = ScenarioConfig(str(SCENARIOS / f"{name}.yaml"), width=resolution[0], height=resolution[1],
-                         pose_source=pose_source, record=str(record), max_sim_s=240.0, covers=covers,
-                         bus=ISOLATED, publish=False)
-    summary, runner = run_scenario(cfg)
-    return summary, runner, record
+@pytest.fixture(scope="module")
+def suite(tmp_path_factory):
+    """`sk8o test` over the shipped scenarios, once for the module: (exit status, stderr, junit, report)."""
+    out = tmp_path_factory.mktemp("suite")
+    junit, report = out / "out.xml", out / "report"
+    done = subprocess.run([sys.executable, "-m", "sk8o.cli", "test", str(SCENARIOS), "-j", "2",
+                           "--resolution", "320x240", "--out", str(out / "runs"), "--junit", str(junit),
+                           "--report", str(report)], capture_output=True, text=True, env=python_env(),
+                          cwd=out, timeout=1500)
+    return done.returncode, done.stderr, junit, report / "index.html"
 
 
-def _assert_safe_success(summary, record):
-    assert summary.success, summary.reason
-    assert summary.contacts == 0
-    assert summary.distance_to_goal_m <= 0.2
-    assert safety_violations(record) == []
+@pytest.fixture(scope="module")
+def cases(suite):
+    _, stderr, junit, _ = suite
+    assert junit.exists(), stderr[-3000:]
+    return {case.get("name"): case for case in ET.parse(junit).getroot().iter("testcase")}
 
 
-def _replan_triggers(record) -> list[str]:
-    return [r.decode().trigger for r in read_messages(record, topics=["plan/path"])]
+@pytest.mark.parametrize("run_id", RUN_IDS)
+def test_each_scenario_run_meets_its_expectations(cases, run_id):
+    case = cases[run_id]
+    problems = [f"{p.tag}: {p.get('message')}\n{p.text}" for p in case if p.tag in ("failure", "error")]
+    assert not problems, "\n".join(problems)
 
 
-def test_thesis_scenario_in_the_lab_reaches_the_goal_safely(tmp_path):
-    summary, _, record = _run(tmp_path, "thesis_lab")
-    _assert_safe_success(summary, record)
-    assert summary.min_clearance_m > 0.05
+def test_the_command_passes_and_reports_every_run(suite, cases):
+    status, stderr, _, report = suite
+    assert status == 0, stderr[-3000:]
+    assert sorted(cases) == sorted(RUN_IDS)
+    assert f"{len(RUN_IDS)} run(s): {len(RUN_IDS)} passed, 0 failed, 0 error(s)" in stderr
+    assert "Traceback" not in stderr
+    assert report.exists()
 
 
-def test_route_blocked_out_of_sight_forces_a_replan_and_a_way_round(tmp_path):
-    summary, _, record = _run(tmp_path, "blocked_route")
-    _assert_safe_success(summary, record)
-    triggers = _replan_triggers(record)
-    assert "blocked" in triggers, triggers
-    assert summary.replans >= 1
+def test_the_report_opens_in_chromium_with_every_run_and_picture(suite):
+    from tests import webdriver
+    from tests.scenarios.report_browser import check_report_in_browser
 
-
-def test_corridor_and_door(tmp_path):
-    summary, _, record = _run(tmp_path, "corridor_door")
-    _assert_safe_success(summary, record)
-
-
-def test_thin_chair_legs_are_avoided(tmp_path):
-    summary, _, record = _run(tmp_path, "chair_legs")
-    _assert_safe_success(summary, record)
-
-
-def test_covered_camera_stops_the_robot_then_it_relocalises_and_continues(tmp_path):
-    summary, _, record = _run(tmp_path, "camera_covered", pose_source="slam",
-                              covers=(CameraCover(15.0, 2.0),))
-    _assert_safe_success(summary, record)
-    states = [r.decode().state for r in read_messages(record, topics=["slam/tracking"])]
-    assert m.TrackingStatus.LOST in states
-    assert states.index(m.TrackingStatus.LOST) < len(states) - 1 - states[::-1].index(m.TrackingStatus.RELOCALISED)
-    assert 1.5 <= summary.time_tracking_lost_s <= 3.5
-
-
-def test_fast_spin_triggers_the_rate_pause(tmp_path):
-    summary, _, record = _run(tmp_path, "fast_spin")
-    _assert_safe_success(summary, record)
-    actions = [r.decode().action for r in read_messages(record, topics=["perception/control"])]
-    assert m.PerceptionControl.PAUSE_MAPPING in actions
-    assert summary.time_rate_paused_s > 0.5
-
-
-def test_unreachable_goal_fails_with_the_reason_without_wandering(tmp_path):
-    summary, _, record = _run(tmp_path, "unreachable")
-    assert summary.result == "failed"
-    assert "inside an inflated obstacle" in summary.reason or "no path" in summary.reason
-    assert summary.path_length_m < 1.0, "it must not wander"
-    assert summary.contacts == 0
-    assert safety_violations(record) == []
-
-
-def test_goal_across_the_20m_hall(tmp_path):
-    summary, _, record = _run(tmp_path, "hall_far_side")
-    _assert_safe_success(summary, record)
+    if webdriver.missing():
+        pytest.skip(webdriver.missing())
+    page = check_report_in_browser(suite[3])
+    assert sorted(page["run_ids"]) == sorted(RUN_IDS)
+    assert set(page["outcomes"]) == {"passed"}
+    assert page["images"] == len(RUN_IDS) and page["images_broken"] == []
+    assert page["links_broken"] == [] and page["anchors_broken"] == [] and page["external"] == []
+    assert all(rate == 1.0 for rate in page["success_rates"].values()), page["success_rates"]
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["thesis_lab", "blocked_route", "corridor_door", "chair_legs",
-                                  "fast_spin", "hall_far_side"])
+@pytest.mark.parametrize("name", ["thesis_lab", "blocked_route", "corridor_door", "chair_legs", "fast_spin",
+                                  "hall_far_side"])
 def test_full_resolution_with_slam(tmp_path, name):
-    summary, _, record = _run(tmp_path, name, pose_source="slam", resolution=(640, 480))
-    _assert_safe_success(summary, record)
+    specs = load_suite([SCENARIOS / f"{name}.yaml"], RunOptions(resolution=(640, 480), pose_source="slam")).specs
+    for result in run_suite(specs, tmp_path):
+        assert result.passed, result.failures
+
+
+def test_a_failing_expectation_fails_the_command_with_the_reason_in_the_junit(tmp_path):
+    """The same command on a scenario whose expectation cannot hold: exit 1, the failure named."""
+    path = tmp_path / "s.yaml"
+    path.write_text(f"scenario: {{name: too_quick}}\nmission: {(REPO / 'missions' / 'reach_goal.yaml').as_posix()}\n"
+                    "world: lab\nrun: {pose_source: truth, resolution: 160x120, max_sim_s: 60}\n"
+                    "expect: {result: succeeded, sim_time_s: 5.0}\n", encoding="utf-8")
+    junit = tmp_path / "out.xml"
+    done = subprocess.run([sys.executable, "-m", "sk8o.cli", "test", str(path), "-j", "1", "--out", str(tmp_path),
+                           "--junit", str(junit)], capture_output=True, text=True, env=python_env(), cwd=tmp_path,
+                          timeout=300)
+    assert done.returncode == 1, done.stderr
+    (failure,) = ET.parse(junit).getroot().iter("failure")
+    assert "sim time: expected <= 5.0 s" in (failure.get("message") or "")
+    rerun = subprocess.run([sys.executable, "-m", "sk8o.cli", "test", str(path), "--rerun-failed", "--list",
+                            "--out", str(tmp_path)], capture_output=True, text=True, env=python_env(), cwd=tmp_path,
+                           timeout=120)
+    assert rerun.returncode == 0 and rerun.stdout.startswith("too_quick "), rerun.stdout + rerun.stderr
