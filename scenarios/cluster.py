@@ -185,25 +185,42 @@ def run_on_cluster(address: str, specs: Sequence[Any], out_dir: Path, execute: C
             raise ClusterError(f"the Dask scheduler at {address} has no workers (waited {timeout_s:g} s): "
                                f"{_one_line(exc)}") from exc
         index_of: dict[str, int] = {}
-        futures = []
-        for i, spec in enumerate(specs):
-            unsendable = _unsendable(execute, spec)
-            if unsendable:
-                done(i, _error_result(spec, unsendable))
-                continue
-            try:
-                future = client.submit(_run_remote, execute, spec, key=_key(spec), pure=False, retries=0)
-            except Exception as exc:
-                done(i, _error_result(spec, exc))
-                continue
-            index_of[future.key] = i
-            futures.append(future)
+        waiting = list(enumerate(specs))
+        running = distributed.as_completed([], loop=client.loop)
+
+        def submit_next() -> None:
+            """Send the next run that can be sent (one that cannot is an ERROR result at once)."""
+            while waiting:
+                i, spec = waiting.pop(0)
+                unsendable = _unsendable(execute, spec)
+                if unsendable:
+                    done(i, _error_result(spec, unsendable))
+                    continue
+                try:
+                    future = client.submit(_run_remote, execute, spec, key=_key(spec), pure=False, retries=0)
+                except Exception as exc:
+                    done(i, _error_result(spec, exc))
+                    continue
+                index_of[future.key] = i
+                running.add(future)
+                return
+
+        def top_up() -> None:
+            """One run per worker thread (as many as there are now), the next as one finishes: runs differ
+            in length several times over, and runs given to workers up front leave one busy while
+            another idles."""
+            threads = max(1, sum(client.nthreads().values()))
+            while waiting and running.count() < threads:
+                submit_next()
+
+        top_up()
         files = _LocalFiles(out)
-        for future in distributed.as_completed(futures, loop=client.loop):
+        for future in running:
             i = index_of[future.key]
             result = _collect(future, specs[i], files)
             future.release()  # the worker holds the files' bytes until the last reference goes
             done(i, result)
+            top_up()
     missing = [i for i, r in enumerate(results) if r is None]
     if missing:  # as_completed yields every future; this would be a bug, not a failed run
         raise RuntimeError(f"no result for runs {missing}")

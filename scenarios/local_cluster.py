@@ -50,12 +50,16 @@ def project_root() -> Path:
 
 
 def worker_env(base: Mapping[str, str] | None = None) -> dict[str, str]:
-    """``base`` (default: this process's environment) with this copy of the project importable.
+    """``base`` (default: this process's environment) with this copy of the project importable, and
+    Dask's sampling profiler off unless ``base`` says otherwise.
 
     An installed package (in site-packages) imports anywhere already; a source checkout goes first
     on PYTHONPATH, so the workers run the same code as this process even if another copy is installed.
     """
     env = dict(os.environ if base is None else base)
+    # Dask samples every worker thread's stack each 10 ms for its dashboard's profile: under the GIL that
+    # takes from a CPU-bound run (benchmarks/sweep.py), and nobody reads the profile of a scenario run.
+    env.setdefault("DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED", "False")
     root = project_root()
     installed = {Path(p).resolve() for p in [*site.getsitepackages(), site.getusersitepackages()]}
     if root not in installed:
