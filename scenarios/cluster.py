@@ -162,11 +162,12 @@ def _key(spec: Any) -> str:
 
 
 def run_on_cluster(address: str, specs: Sequence[Any], out_dir: Path, execute: Callable[[Any, Path], RunResult],
-                   on_result: Callable[[RunResult], None] | None = None, timeout_s: float = 30) -> list[RunResult]:
+                   on_result: Callable[[RunResult], None] | None = None, timeout_s: float = 30,
+                   on_start: Callable[[str], None] | None = None) -> list[RunResult]:
     """Run every spec on the cluster at ``address``; the results in spec order, files local in ``out_dir``.
 
-    ``on_result`` is called with each result as its run finishes (completion order). ``timeout_s``
-    bounds connecting and waiting for a first worker, not the runs.
+    ``on_result`` is called with each result as its run finishes (completion order), ``on_start`` with
+    a run's id as it is sent. ``timeout_s`` bounds connecting and waiting for a first worker, not the runs.
     """
     distributed = _distributed()
     out = Path(out_dir)
@@ -203,6 +204,8 @@ def run_on_cluster(address: str, specs: Sequence[Any], out_dir: Path, execute: C
                     continue
                 index_of[future.key] = i
                 running.add(future)
+                if on_start is not None:
+                    on_start(str(getattr(spec, "run_id", future.key)))
                 return
 
         def top_up() -> None:

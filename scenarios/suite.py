@@ -87,7 +87,7 @@ def run_suite(specs: Sequence[RunSpec], out_dir: Path, jobs: int = 1, cluster: s
     if cluster:
         from scenarios.cluster import run_on_cluster
 
-        results = run_on_cluster(cluster, list(specs), out_dir, execute_run, on_result)
+        results = run_on_cluster(cluster, list(specs), out_dir, execute_run, on_result, on_start=on_start)
     elif jobs <= 1:
         results = []
         for spec in specs:

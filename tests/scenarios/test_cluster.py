@@ -43,8 +43,10 @@ def test_runs_spread_over_both_workers_and_their_files_come_back(cluster, tmp_pa
         PayloadSpec("unsendable", variation={"lock": threading.Lock()}),  # does not pickle
     ]
     out = tmp_path / "out"
-    seen = []
-    results = run_on_cluster(address, specs, out, execute, on_result=seen.append, timeout_s=15)
+    seen, started = [], []
+    results = run_on_cluster(address, specs, out, execute, on_result=seen.append, timeout_s=15,
+                             on_start=started.append)
+    assert sorted(started) == sorted(s.run_id for s in specs if s.run_id != "unsendable"), "the table hears each start"
 
     assert [r.run_id for r in results] == [s.run_id for s in specs], "spec order, whatever the completion order"
     assert sorted(r.run_id for r in seen) == sorted(s.run_id for s in specs) and len(seen) == len(specs)
