@@ -27,7 +27,8 @@ from executive.mission.limits import MAX_FILE_BYTES
 from executive.mission.yamlsource import Pos, YMap, YSeq, YValue, plain, read_yaml
 from scenarios.model import Scenario, WorldRef, flow_text
 from scenarios.schema import scenario_schema
-from sim.world import WorldError, is_world_name, load_world, resolve_world
+from sim import edits
+from sim.world import World, WorldError, is_world_name, load_world, resolve_world
 
 __all__ = ["load_scenario", "find_scenario_files", "is_scenario_file", "ScenarioErrors"]
 
@@ -191,6 +192,7 @@ class _Checker:
         self.root = root
         self.base = Path(file).resolve().parent
         self.errors: list[MissionError] = []
+        self.worlds: dict[str, World] = {}  # the worlds named, loaded
 
     def error(self, path: list[Any], message: str, **extra: Any) -> None:
         _, pos = _locate(self.root, path)
@@ -222,6 +224,8 @@ class _Checker:
             message = event.get("when", {}).get("message")
             if message is not None:
                 self.match(message, ["events", i, "when", "message"])
+        if world is not None and world.ref in self.worlds and "world" not in vary:
+            self.object_names(doc.get("events", []), self.worlds[world.ref])
         run = doc.get("run", {})
         if "resolution" in run:
             w, h = (int(v) for v in run["resolution"].split("x"))
@@ -270,13 +274,29 @@ class _Checker:
             return WorldRef(generate=value["generate"], seed=int(value.get("seed", 0)))
         ref = value if is_world_name(value) else str(Path(resolve_world(value, self.base)).resolve())
         try:
-            load_world(ref)
+            self.worlds[ref] = load_world(ref)
         except WorldError as exc:
             if exc.line:
                 self.error(path, f"the world does not load: {exc}")
             else:
                 self.error(path, f"the world does not load: {exc.message}")
         return WorldRef(ref=ref)
+
+    def object_names(self, events: list[dict[str, Any]], world: World) -> None:
+        """`move` and `remove` name an object of the world or one an earlier event spawned (file order)."""
+        names = set(edits.object_names(world))
+        for i, event in enumerate(events):
+            ((action, args),) = event["do"].items()
+            if action in ("spawn_box", "spawn_cylinder", "actor"):
+                names.add(args["name"])
+            elif action in ("move", "remove"):
+                name = args["name"]
+                if name not in names:
+                    self.error(["events", i, "do", action, "name"],
+                               f"no object '{name}' in world '{world.name}' nor spawned by an earlier event",
+                               suggestion=nearest(name, sorted(names)))
+                elif action == "remove":
+                    names.discard(name)
 
     def varied_parameters(self, grid: dict[str, list[Any]], mission_path: str | None,
                           mission_text: str | None) -> None:

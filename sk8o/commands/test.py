@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         epilog="Examples: sk8o test missions/scenarios -j 2 --junit out.xml --report out/ ; "
         "sk8o test missions/sweeps/offices.yaml --cluster tcp://10.0.0.5:8786 (or --cluster local:2 to try that "
         "path here) ; sk8o test missions/scenarios --rerun-failed. The scenario format: "
-        "scenarios/scenario.schema.json and the README.")
+        "docs/scenarios.md (editors: scenarios/scenario.schema.json).")
     p.add_argument("paths", nargs="+", metavar="PATH", help="scenario files or folders")
     p.add_argument("-j", "--jobs", type=positive_int, default=os.cpu_count() or 1, metavar="N",
                    help="runs at once, each in its own process (default: the number of cores, here "

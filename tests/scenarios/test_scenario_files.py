@@ -179,3 +179,21 @@ mission:
     (error,) = _errors(bad)
     assert error.startswith(f"{bad}:2:1: error: mission: the inline mission: line "), error
     assert "wiat" in error
+
+
+def test_moving_or_removing_an_object_the_world_does_not_have_is_positioned(tmp_path):
+    path = _write(tmp_path, f"""scenario: {{name: s}}
+mission: {MISSION}
+world: lab
+events:
+  - do: {{spawn_box: {{name: dropped, centre: [1, 1], size: [0.5, 0.5], height_m: 0.5}}}}
+  - do: {{move: {{name: dropped, to: [2, 2]}}}}
+  - do: {{remove: {{name: droped}}}}
+  - do: {{remove: {{name: dropped}}}}
+  - do: {{move: {{name: dropped, to: [3, 3]}}}}
+""")
+    errors = _errors(path)
+    assert len(errors) == 2, errors
+    assert ":7:19:" in errors[0] and "events[2].do.remove.name: no object 'droped' in world 'lab'" in errors[0]
+    assert "did you mean dropped?" in errors[0]
+    assert ":9:" in errors[1] and "events[4].do.move.name: no object 'dropped'" in errors[1]
