@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from common.recording import read_messages
+from robot.arbiter import Arbiter
 from scenarios.execute import execute_run
 from scenarios.expand import RunOptions, expand
 from scenarios.loader import load_scenario
@@ -117,3 +118,16 @@ def test_a_person_crossing_ahead_is_seen_and_never_touched(tmp_path):
         gaps.append(math.hypot(truth.robot_world.x_m - px, truth.robot_world.y_m - py))
     assert min(gaps) < 1.5, "the person crossed the robot's way"
     assert min(gaps) > person.radius_m + 0.16 + 0.05, "the robot kept clear of the person"
+
+
+def test_a_restarted_executive_runs_the_mission_again_and_the_arbiter_holds_zero_meanwhile(tmp_path):
+    result = _run(tmp_path, "  - {when: {skill_active: follow_carrot, after_s: 3.0}, "
+                            "do: {kill_node: {node: executive, restart_after_s: 2.0}}}", max_sim_s=120.0,
+                  expect="expect: {result: succeeded, distance_to_goal_m: 0.2}")
+    assert result.passed, result.failures
+    (kill_s, _), (restart_s, _) = _event_times(result.recording)
+    watchdog_s = Arbiter().watchdog_ns / 1e9  # the lockstep arbiter's: cmd/auto older than this is not obeyed
+    assert _still(_motors(result.recording), kill_s + watchdog_s + PERIOD_S + 1e-6, restart_s) == []
+    started = [r.log_time_ns / 1e9 for r in read_messages(result.recording, topics=["executive/status"])
+               if r.decode().active_skill.startswith("initialise_floor_plane")]
+    assert [t for t in started if t >= restart_s], "the new executive began the mission from its first skill"
