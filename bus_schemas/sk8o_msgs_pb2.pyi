@@ -465,7 +465,7 @@ class OperatorCommand(_message.Message):
     def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., action: _Optional[_Union[OperatorCommand.Action, str]] = ..., goal: _Optional[_Union[Point2, _Mapping]] = ..., reason: _Optional[str] = ..., sender: _Optional[str] = ..., request_id: _Optional[str] = ...) -> None: ...
 
 class SimTruth(_message.Message):
-    __slots__ = ("timestamp", "world", "step", "robot_world", "t_world_camera", "robot_map", "t_map_camera", "speed_mps", "yaw_rate_rps", "pitch_rad", "pitch_rate_rps", "roll_rad", "in_collision", "collisions", "min_clearance_m", "contact_obstacle")
+    __slots__ = ("timestamp", "world", "step", "robot_world", "t_world_camera", "robot_map", "t_map_camera", "speed_mps", "yaw_rate_rps", "pitch_rad", "pitch_rate_rps", "roll_rad", "in_collision", "collisions", "min_clearance_m", "contact_obstacle", "objects")
     TIMESTAMP_FIELD_NUMBER: _ClassVar[int]
     WORLD_FIELD_NUMBER: _ClassVar[int]
     STEP_FIELD_NUMBER: _ClassVar[int]
@@ -482,6 +482,7 @@ class SimTruth(_message.Message):
     COLLISIONS_FIELD_NUMBER: _ClassVar[int]
     MIN_CLEARANCE_M_FIELD_NUMBER: _ClassVar[int]
     CONTACT_OBSTACLE_FIELD_NUMBER: _ClassVar[int]
+    OBJECTS_FIELD_NUMBER: _ClassVar[int]
     timestamp: _timestamp_pb2.Timestamp
     world: str
     step: int
@@ -498,7 +499,28 @@ class SimTruth(_message.Message):
     collisions: int
     min_clearance_m: float
     contact_obstacle: str
-    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., world: _Optional[str] = ..., step: _Optional[int] = ..., robot_world: _Optional[_Union[Pose2D, _Mapping]] = ..., t_world_camera: _Optional[_Union[Transform, _Mapping]] = ..., robot_map: _Optional[_Union[Pose2D, _Mapping]] = ..., t_map_camera: _Optional[_Union[Transform, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., pitch_rad: _Optional[float] = ..., pitch_rate_rps: _Optional[float] = ..., roll_rad: _Optional[float] = ..., in_collision: _Optional[bool] = ..., collisions: _Optional[int] = ..., min_clearance_m: _Optional[float] = ..., contact_obstacle: _Optional[str] = ...) -> None: ...
+    objects: _containers.RepeatedCompositeFieldContainer[SimObject]
+    def __init__(self, timestamp: _Optional[_Union[datetime.datetime, _timestamp_pb2.Timestamp, _Mapping]] = ..., world: _Optional[str] = ..., step: _Optional[int] = ..., robot_world: _Optional[_Union[Pose2D, _Mapping]] = ..., t_world_camera: _Optional[_Union[Transform, _Mapping]] = ..., robot_map: _Optional[_Union[Pose2D, _Mapping]] = ..., t_map_camera: _Optional[_Union[Transform, _Mapping]] = ..., speed_mps: _Optional[float] = ..., yaw_rate_rps: _Optional[float] = ..., pitch_rad: _Optional[float] = ..., pitch_rate_rps: _Optional[float] = ..., roll_rad: _Optional[float] = ..., in_collision: _Optional[bool] = ..., collisions: _Optional[int] = ..., min_clearance_m: _Optional[float] = ..., contact_obstacle: _Optional[str] = ..., objects: _Optional[_Iterable[_Union[SimObject, _Mapping]]] = ...) -> None: ...
+
+class SimObject(_message.Message):
+    __slots__ = ("name", "kind", "pose_map", "radius_m", "size_x_m", "size_y_m", "height_m", "z_min_m")
+    NAME_FIELD_NUMBER: _ClassVar[int]
+    KIND_FIELD_NUMBER: _ClassVar[int]
+    POSE_MAP_FIELD_NUMBER: _ClassVar[int]
+    RADIUS_M_FIELD_NUMBER: _ClassVar[int]
+    SIZE_X_M_FIELD_NUMBER: _ClassVar[int]
+    SIZE_Y_M_FIELD_NUMBER: _ClassVar[int]
+    HEIGHT_M_FIELD_NUMBER: _ClassVar[int]
+    Z_MIN_M_FIELD_NUMBER: _ClassVar[int]
+    name: str
+    kind: str
+    pose_map: Pose2D
+    radius_m: float
+    size_x_m: float
+    size_y_m: float
+    height_m: float
+    z_min_m: float
+    def __init__(self, name: _Optional[str] = ..., kind: _Optional[str] = ..., pose_map: _Optional[_Union[Pose2D, _Mapping]] = ..., radius_m: _Optional[float] = ..., size_x_m: _Optional[float] = ..., size_y_m: _Optional[float] = ..., height_m: _Optional[float] = ..., z_min_m: _Optional[float] = ...) -> None: ...
 
 class ClockTick(_message.Message):
     __slots__ = ("now", "rate", "paused")

@@ -13,6 +13,7 @@ rerun need); this module derives the Foxglove ones from them, in one place, so a
 | `slam/pose_in_map`     | foxglove.PoseInFrame      | slam/pose                               |
 | `sim/truth_in_map`     | foxglove.PoseInFrame      | sim/truth                               |
 | `plan/markers`         | foxglove.SceneUpdate      | plan/path, executive/status, the carrot |
+| `sim/objects`          | foxglove.SceneUpdate      | sim/truth objects: people, placed boxes |
 | `executive/tree_text`  | sk8o.TreeText             | executive/tree                          |
 | `executive/log`        | foxglove.Log              | executive/tree (each status change)     |
 | `camera/colour`        | foxglove.CompressedImage  | camera/rgbd (JPEG), 5 Hz                |
@@ -22,7 +23,9 @@ rerun need); this module derives the Foxglove ones from them, in one place, so a
 Header stamps are the source message's stamps; the caller logs every derived message at its source's
 log time, so the two time bases never part. Camera images are rate-limited by their frame stamps
 (``camera_period_s``, ``depth_period_s``): the camera is the one channel whose size could swamp a
-recording (benchmarks/recording.py measures its share).
+recording (benchmarks/recording.py measures its share). `sim/objects` exists only in runs with people
+or objects placed during the run, and only changes go out: each update holds every object there is then
+(a viewer that jumps to a time needs only the latest), and deletes those gone since the one before.
 """
 
 from __future__ import annotations
@@ -40,6 +43,8 @@ from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from foxglove_schemas_protobuf.Log_pb2 import Log
 from foxglove_schemas_protobuf.PoseInFrame_pb2 import PoseInFrame
 from foxglove_schemas_protobuf.RawImage_pb2 import RawImage
+from foxglove_schemas_protobuf.SceneEntity_pb2 import SceneEntity
+from foxglove_schemas_protobuf.SceneEntityDeletion_pb2 import SceneEntityDeletion
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from google.protobuf.message import DecodeError, Message
 
@@ -56,6 +61,7 @@ TF_TOPIC = "tf"
 POSE_TOPIC = "slam/pose_in_map"
 TRUTH_TOPIC = "sim/truth_in_map"
 MARKERS_TOPIC = "plan/markers"
+OBJECTS_TOPIC = "sim/objects"
 TREE_TEXT_TOPIC = "executive/tree_text"
 LOG_TOPIC = "executive/log"
 COLOUR_TOPIC = "camera/colour"
@@ -65,11 +71,14 @@ CALIBRATION_TOPIC = "camera/calibration"
 DEFAULT_CAMERA_PERIOD_S = 0.2  # colour at 5 Hz of the camera's 15: enough to see (JPEG, ~60 kB)
 DEFAULT_DEPTH_PERIOD_S = 1.0  # depth at 1 Hz: raw 16-bit depth barely compresses (~400 kB at 640x480)
 JPEG_QUALITY = 80
+PERSON_COLOUR = Color(r=0.0, g=0.63, b=0.67, a=0.8)  # debug/plot.py's teal
+PLACED_COLOUR = Color(r=0.67, g=0.35, b=0.12, a=0.6)  # and its brown
+LABEL_COLOUR = Color(r=1.0, g=1.0, b=1.0, a=1.0)
 
 # Which derived channels each bus topic can produce (for advertising them before any message).
 DERIVED_CHANNELS: dict[str, tuple[tuple[str, type[Message]], ...]] = {
     "slam/pose": ((POSE_TOPIC, PoseInFrame), (TF_TOPIC, FrameTransforms)),
-    "sim/truth": ((TRUTH_TOPIC, PoseInFrame), (TF_TOPIC, FrameTransforms)),
+    "sim/truth": ((TRUTH_TOPIC, PoseInFrame), (TF_TOPIC, FrameTransforms), (OBJECTS_TOPIC, SceneUpdate)),
     "plan/path": ((MARKERS_TOPIC, SceneUpdate),),
     "executive/status": ((MARKERS_TOPIC, SceneUpdate),),
     "executive/tree": ((TREE_TEXT_TOPIC, m.TreeText), (LOG_TOPIC, Log), (MARKERS_TOPIC, SceneUpdate)),
@@ -113,6 +122,31 @@ def _transform(stamp_ns: int, parent: str, child: str, xyz: np.ndarray, xyzw: np
 def _base_transform(stamp_ns: int, child: str, pose: m.Pose2D) -> FrameTransform:
     return _transform(stamp_ns, MAP_FRAME, child, np.array([pose.x_m, pose.y_m, 0.0]),
                       np.array(_yaw_quaternion(pose.yaw_rad)))
+
+
+def object_entity(stamp_ns: int, obj: m.SimObject) -> SceneEntity:
+    """A person or cylinder as an upright cylinder, a box as a turned cube, named above, in the map frame."""
+    e = SceneEntity(id=f"{obj.kind}/{obj.name}", frame_id=MAP_FRAME)
+    e.timestamp.FromNanoseconds(stamp_ns)
+    e.metadata.add(key="kind", value=obj.kind)
+    e.metadata.add(key="name", value=obj.name)
+    shape = e.cubes.add(color=PLACED_COLOUR) if obj.kind == "box" else \
+        e.cylinders.add(color=PERSON_COLOUR if obj.kind == "person" else PLACED_COLOUR)
+    pose = obj.pose_map
+    shape.pose.position.x, shape.pose.position.y = pose.x_m, pose.y_m
+    shape.pose.position.z = obj.z_min_m + 0.5 * obj.height_m
+    (shape.pose.orientation.x, shape.pose.orientation.y, shape.pose.orientation.z,
+     shape.pose.orientation.w) = _yaw_quaternion(pose.yaw_rad)
+    if obj.kind == "box":
+        shape.size.x, shape.size.y = obj.size_x_m, obj.size_y_m
+    else:
+        shape.size.x = shape.size.y = 2.0 * obj.radius_m
+    shape.size.z = obj.height_m
+    label = e.texts.add(billboard=True, font_size=14.0, scale_invariant=True, color=LABEL_COLOUR, text=obj.name)
+    label.pose.position.x, label.pose.position.y = pose.x_m, pose.y_m
+    label.pose.position.z = obj.z_min_m + obj.height_m + 0.15
+    label.pose.orientation.w = 1.0
+    return e
 
 
 def camera_in_base(pose: m.Pose2D, t_map_camera: m.Transform) -> tuple[np.ndarray, np.ndarray]:
@@ -173,6 +207,7 @@ class FoxgloveChannels:
         self._carrot_seen: tuple[float, float] | None = None  # the follower's last carrot
         self._carrot_xy: tuple[float, float] | None = None  # shown: while follow_carrot runs
         self._node_status: dict[int, str] = {}
+        self._objects: dict[str, bytes] = {}  # entity id -> the object as last sent (sim/objects)
         self._last_camera_ns: int | None = None
         self._last_depth_ns: int | None = None
 
@@ -224,7 +259,20 @@ class FoxgloveChannels:
         stamp = msg.timestamp.ToNanoseconds()
         tfs = FrameTransforms(transforms=[_base_transform(stamp, TRUTH_FRAME, msg.robot_map)])
         return [Derived(TRUTH_TOPIC, PoseInFrame, _pose_in_frame(stamp, msg.robot_map).SerializeToString()),
-                Derived(TF_TOPIC, FrameTransforms, tfs.SerializeToString())]
+                Derived(TF_TOPIC, FrameTransforms, tfs.SerializeToString())] + self._sim_objects(stamp, msg)
+
+    def _sim_objects(self, stamp_ns: int, msg: m.SimTruth) -> list[Derived]:
+        """The people and placed objects when any of them moved, came or went since the last update."""
+        now = {f"{o.kind}/{o.name}": o.SerializeToString() for o in msg.objects}
+        if now == self._objects:
+            return []
+        scene = SceneUpdate()
+        for gone in self._objects.keys() - now.keys():
+            d = scene.deletions.add(id=gone, type=SceneEntityDeletion.MATCHING_ID)
+            d.timestamp.FromNanoseconds(stamp_ns)
+        scene.entities.extend(object_entity(stamp_ns, o) for o in msg.objects)
+        self._objects = now
+        return [Derived(OBJECTS_TOPIC, SceneUpdate, scene.SerializeToString())]
 
     def _planned(self, msg: Message) -> list[Derived]:
         assert isinstance(msg, m.PlannedPath)
@@ -342,5 +390,5 @@ def _due(last_ns: int | None, stamp_ns: int, period_s: float) -> bool:
 
 
 __all__ = ["CALIBRATION_TOPIC", "COLOUR_TOPIC", "DEPTH_TOPIC", "DERIVED_CHANNELS", "DERIVED_TYPES",
-           "Derived", "FoxgloveChannels", "LOG_TOPIC", "MARKERS_TOPIC", "POSE_TOPIC", "TF_TOPIC",
-           "TREE_TEXT_TOPIC", "TRUTH_TOPIC", "tree_text"]
+           "Derived", "FoxgloveChannels", "LOG_TOPIC", "MARKERS_TOPIC", "OBJECTS_TOPIC", "POSE_TOPIC", "TF_TOPIC",
+           "TREE_TEXT_TOPIC", "TRUTH_TOPIC", "object_entity", "tree_text"]

@@ -22,6 +22,7 @@ from common.foxglove_channels import (
     LOG_TOPIC,
     MAP_FRAME,
     MARKERS_TOPIC,
+    OBJECTS_TOPIC,
     POSE_TOPIC,
     TREE_TEXT_TOPIC,
     TRUTH_TOPIC,
@@ -42,6 +43,7 @@ def build_layout() -> fl.Layout:
             POSE_TOPIC: fl.BaseRendererPoseTopicSettings(visible=True, type="arrow", color="#1f5ac8"),
             TRUTH_TOPIC: fl.BaseRendererPoseTopicSettings(visible=True, type="arrow", color="#28a028"),
             MARKERS_TOPIC: fl.BaseRendererSceneUpdateTopicSettings(visible=True),
+            OBJECTS_TOPIC: fl.BaseRendererSceneUpdateTopicSettings(visible=True),  # in runs with people
         }))
     colour = fl.ImagePanel(title="camera colour", config=fl.ImageConfig(
         image_mode=fl.ImageModeConfig(image_topic=COLOUR_TOPIC, calibration_topic=CALIBRATION_TOPIC)))

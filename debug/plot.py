@@ -2,7 +2,9 @@
 
 Drawn with OpenCV on a numpy image (map x to the right, map y up), with a legend and a 1 m scale bar.
 SLAM's trajectory and the simulator's truth (robot_map) are drawn side by side, so perception faults
-and decision faults can be told apart at a glance.
+and decision faults can be told apart at a glance. The people of a simulated run (their trail and where
+they ended up) and the objects placed during it (sim/truth `objects`) are drawn too: the robot reacted
+to them, and the map alone may no longer show them.
 """
 
 from __future__ import annotations
@@ -34,6 +36,9 @@ GOAL_BGR = (0, 0, 220)
 PAUSE_BGR = (0, 140, 255)
 LOST_BGR = (0, 0, 255)
 TEXT_BGR = (20, 20, 20)
+PERSON_BGR = (170, 160, 0)  # teal: apart from every other colour here (orange is the rate pause)
+PLACED_BGR = (30, 90, 170)  # brown outlines: boxes and cylinders that appeared or moved during the run
+HALO_BGR = (255, 255, 255)
 
 
 class NothingToPlotError(ValueError):
@@ -115,6 +120,21 @@ def _pose_at(times_ns: np.ndarray, xy: np.ndarray, t_ns: int) -> np.ndarray | No
 
 
 @dataclass
+class _Track:
+    """One person or placed object over the run: map poses at the log times of the truths naming it."""
+
+    kind: str
+    t_ns: np.ndarray
+    pose: np.ndarray  # (N, 3): x_m, y_m, yaw_rad
+    radius_m: float
+    size_xy_m: tuple[float, float]
+
+    def extent_px(self, px_per_m: float) -> float:
+        """Half its width on the image, for the name's place."""
+        return (self.radius_m or 0.5 * math.hypot(*self.size_xy_m)) * px_per_m
+
+
+@dataclass
 class _Run:
     """Everything drawn, with log times so a video can show it up to any instant."""
 
@@ -127,6 +147,22 @@ class _Run:
     pauses_ns: list[int]
     losses_ns: list[int]
     goal: tuple[float, float] | None
+    objects: dict[str, _Track]  # people and placed objects by name, in the order they first appear
+
+    @property
+    def has_people(self) -> bool:
+        return any(o.kind == "person" for o in self.objects.values())
+
+    @property
+    def has_placed(self) -> bool:
+        return any(o.kind != "person" for o in self.objects.values())
+
+
+def _tracks(seen: dict[str, tuple[list[int], list[tuple[float, float, float]], m.SimObject]]) -> dict[str, _Track]:
+    """Each object's sightings as arrays, with its shape as last seen."""
+    return {name: _Track(last.kind, np.array(t, dtype=np.int64), np.array(poses, dtype=float).reshape(-1, 3),
+                         last.radius_m, (last.size_x_m, last.size_y_m))
+            for name, (t, poses, last) in seen.items()}
 
 
 def _collect(rec: ScannedRecording) -> _Run:
@@ -135,6 +171,7 @@ def _collect(rec: ScannedRecording) -> _Run:
     losses_ns: list[int] = []
     goal = None
     last_tracking = None
+    seen: dict[str, tuple[list[int], list[tuple[float, float, float]], m.SimObject]] = {}
     for r in rec.messages:
         t = r.log_time_ns
         if r.topic == "map/grid":
@@ -152,6 +189,11 @@ def _collect(rec: ScannedRecording) -> _Run:
             tr = r.decode()
             truth_t.append(t)
             truth_xy.append((tr.robot_map.x_m, tr.robot_map.y_m))
+            for o in tr.objects:
+                times, poses, _ = seen.setdefault(o.name, ([], [], o))
+                times.append(t)
+                poses.append((o.pose_map.x_m, o.pose_map.y_m, o.pose_map.yaw_rad))
+                seen[o.name] = (times, poses, o)
         elif r.topic == "slam/tracking":
             state = r.decode().state
             if state == m.TrackingStatus.LOST and last_tracking != m.TrackingStatus.LOST:
@@ -166,7 +208,7 @@ def _collect(rec: ScannedRecording) -> _Run:
                 goal = (st.goal.x, st.goal.y)
     return _Run(grids, paths, np.array(slam_t, dtype=np.int64), np.array(slam_xy, dtype=float).reshape(-1, 2),
                 np.array(truth_t, dtype=np.int64), np.array(truth_xy, dtype=float).reshape(-1, 2),
-                pauses_ns, losses_ns, goal)
+                pauses_ns, losses_ns, goal, _tracks(seen))
 
 
 def _grid_at(run: _Run, until_ns: int | None):
@@ -183,6 +225,9 @@ def _view_for(run: _Run, max_side_px: int, px_per_m: float | None) -> tuple[_Vie
     pts = [run.slam_xy, run.truth_xy] + [p for _, p in run.paths]
     if run.goal is not None:
         pts.append(np.array([run.goal]))
+    for o in run.objects.values():  # the whole of each shape, wherever it went
+        reach = o.radius_m or 0.5 * math.hypot(*o.size_xy_m)
+        pts += [o.pose[:, :2] - reach, o.pose[:, :2] + reach]
     x0, y0, x1, y1 = _region(log_odds, geometry, np.concatenate(pts))
     scale = px_per_m or min(120.0, max_side_px / max(x1 - x0, y1 - y0))
     return _View(x0, y1, scale), int(math.ceil((x1 - x0) * scale)), int(math.ceil((y1 - y0) * scale))
@@ -204,6 +249,7 @@ def _overlay(img: np.ndarray, run: _Run, view: _View, until_ns: int | None) -> i
     slam_n = len(run.slam_t) if until_ns is None else int(np.searchsorted(run.slam_t, until_ns, side="right"))
     truth_n = len(run.truth_t) if until_ns is None else int(np.searchsorted(run.truth_t, until_ns, side="right"))
     slam, truth = run.slam_xy[:slam_n], run.truth_xy[:truth_n]
+    labels = _draw_objects(img, run, view, until_ns, thick, run.truth_t[truth_n - 1] if truth_n else None)
     for i, p in enumerate(paths):
         f = (i + 1) / len(paths)
         colour = tuple(int(v) for v in PATH_OLD_BGR * (1 - f) + PATH_NEW_BGR * f)
@@ -230,7 +276,66 @@ def _overlay(img: np.ndarray, run: _Run, view: _View, until_ns: int | None) -> i
         g = tuple(int(v) for v in view.px(*run.goal))
         cv2.circle(img, g, marker, GOAL_BGR, thick + 1, cv2.LINE_AA)
         cv2.drawMarker(img, g, GOAL_BGR, cv2.MARKER_CROSS, marker, thick, cv2.LINE_AA)
+    for text, where in labels:  # last, so no line crosses a name
+        _label(img, text, where)
     return len(paths)
+
+
+def _draw_objects(img: np.ndarray, run: _Run, view: _View, until_ns: int | None, thick: int,
+                  now_ns: int | None) -> list[tuple[str, tuple[int, int]]]:
+    """People as their trail and a disc of their size where they are; placed objects as outlines.
+
+    Drawn under the robot's lines (which stay readable across a person's disc); returns each name with
+    where it goes. Up to ``until_ns`` something not in the truth of ``now_ns`` is gone: only its trail shows.
+    """
+    labels = []
+    scale = view.px_per_m
+    for name, o in run.objects.items():
+        n = len(o.t_ns) if until_ns is None else int(np.searchsorted(o.t_ns, until_ns, side="right"))
+        if n == 0:
+            continue
+        x, y, yaw = o.pose[n - 1]
+        c = view.px(x, y)
+        if o.kind == "person" and n > 1:
+            cv2.polylines(img, [view.px(o.pose[:n, 0], o.pose[:n, 1])], False, PERSON_BGR, max(1, thick - 1),
+                          cv2.LINE_AA)
+        if until_ns is not None and now_ns is not None and o.t_ns[n - 1] < now_ns:
+            continue
+        if o.kind == "person":
+            _disc(img, (int(c[0]), int(c[1])), max(2, int(round(o.radius_m * scale))), PERSON_BGR)
+        elif o.kind == "cylinder":
+            cv2.circle(img, (int(c[0]), int(c[1])), max(2, int(round(o.radius_m * scale))), PLACED_BGR, thick + 1,
+                       cv2.LINE_AA)
+        else:
+            hx, hy = 0.5 * o.size_xy_m[0], 0.5 * o.size_xy_m[1]
+            corners = np.array([(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)])
+            rot = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
+            world = corners @ rot.T + (x, y)
+            cv2.polylines(img, [view.px(world[:, 0], world[:, 1])], True, PLACED_BGR, thick + 1, cv2.LINE_AA)
+        off = int(round(o.extent_px(scale))) + 4
+        labels.append((name, (int(c[0]) + off, int(c[1]) - off)))
+    return labels
+
+
+def _disc(img: np.ndarray, centre: tuple[int, int], radius_px: int, bgr: tuple[int, int, int],
+          alpha: float = 0.55) -> None:
+    """A see-through filled circle with a solid rim: the map cells a person stood on stay visible."""
+    mask = np.zeros(img.shape[:2], dtype=np.uint8)
+    cv2.circle(mask, centre, radius_px, 255, -1, cv2.LINE_AA)
+    inside = mask > 0
+    weight = mask[inside, None].astype(float) / 255.0 * alpha
+    img[inside] = (img[inside] * (1.0 - weight) + np.array(bgr, dtype=float) * weight).round().astype(np.uint8)
+    cv2.circle(img, centre, radius_px, bgr, 1, cv2.LINE_AA)
+
+
+def _label(img: np.ndarray, text: str, at: tuple[int, int]) -> None:
+    """A name beside its object, kept on the image, legible on any cell (a white halo)."""
+    font, size = cv2.FONT_HERSHEY_SIMPLEX, 0.45
+    (w, h), _ = cv2.getTextSize(text, font, size, 1)
+    x = min(max(at[0], 2), img.shape[1] - w - 2)
+    y = min(max(at[1], h + 2), img.shape[0] - 3)
+    cv2.putText(img, text, (x, y), font, size, HALO_BGR, 3, cv2.LINE_AA)
+    cv2.putText(img, text, (x, y), font, size, TEXT_BGR, 1, cv2.LINE_AA)
 
 
 def render_run(rec: ScannedRecording, max_side_px: int = 1400, px_per_m: float | None = None
@@ -242,7 +347,7 @@ def render_run(rec: ScannedRecording, max_side_px: int = 1400, px_per_m: float |
     view, width, height = _view_for(run, max_side_px, px_per_m)
     img = _background(run, view, (width, height), None)
     n_paths = _overlay(img, run, view, None)
-    img = _decorate(img, view.px_per_m, rec, n_paths)
+    img = _decorate(img, view.px_per_m, rec, n_paths, extras=_legend_extras(run))
     summary = PlotSummary(Path(rec.path), img.shape[1], img.shape[0], view.px_per_m, n_paths, len(run.slam_xy),
                           len(run.truth_xy), len(run.pauses_ns), len(run.losses_ns))
     return img, summary
@@ -266,7 +371,8 @@ def render_video(rec: ScannedRecording, out_mp4: str | Path, speed: float = 4.0,
                 background, background_grid = _background(run, view, (width, height), t_ns), grids_seen
             img = background.copy()
             n_paths = _overlay(img, run, view, t_ns)
-            img = _decorate(img, view.px_per_m, rec, n_paths, f"t = {(t_ns - rec.start_ns) / 1e9:6.1f} s")
+            img = _decorate(img, view.px_per_m, rec, n_paths, f"t = {(t_ns - rec.start_ns) / 1e9:6.1f} s",
+                            _legend_extras(run))
             if writer is None:
                 writer = cv2.VideoWriter(str(out_mp4), cv2.VideoWriter.fourcc(*"mp4v"), fps,
                                          (img.shape[1], img.shape[0]))
@@ -280,21 +386,32 @@ def render_video(rec: ScannedRecording, out_mp4: str | Path, speed: float = 4.0,
     return frames
 
 
-def _decorate(img: np.ndarray, px_per_m: float, rec: ScannedRecording, n_paths: int, when: str = "") -> np.ndarray:
+def _legend_extras(run: _Run) -> list[tuple[str, tuple[int, int, int], str]]:
+    """Legend entries of what only some runs have (a run without them keeps its picture as it was)."""
+    extras: list[tuple[str, tuple[int, int, int], str]] = []
+    if run.has_people:
+        extras.append(("person", PERSON_BGR, "people: trail, last position"))
+    if run.has_placed:
+        extras.append(("placed", PLACED_BGR, "objects placed during the run"))
+    return extras
+
+
+def _decorate(img: np.ndarray, px_per_m: float, rec: ScannedRecording, n_paths: int, when: str = "",
+              extras: list[tuple[str, tuple[int, int, int], str]] | None = None) -> np.ndarray:
     """Title band above, legend and scale bar on a band below (never over the map)."""
     h, w = img.shape[:2]
-    band = 110
+    entries = [("line", SLAM_BGR, "slam/pose trajectory"), ("line", TRUTH_BGR, "sim/truth robot_map"),
+               ("line", tuple(int(v) for v in PATH_NEW_BGR), f"planned paths ({n_paths}, older lighter)"),
+               ("goal", GOAL_BGR, "goal"), ("pause", PAUSE_BGR, "rate pause (mapping paused)"),
+               ("lost", LOST_BGR, "tracking lost"), ("box", OCCUPIED_BGR, "occupied"),
+               ("box", FREE_BGR, "free"), ("box", UNKNOWN_BGR, "unknown"), *(extras or ())]
+    band = 110 + 26 * max(0, (len(entries) + 2) // 3 - 3)
     width = max(w, 760)
     out = np.full((h + band + 30, width, 3), 255, dtype=np.uint8)
     out[30:30 + h, :w] = img
     title = f"{rec.path.name}: {rec.duration_s:.1f} s" + (f"   {when}" if when else "")
     cv2.putText(out, title, (8, 21), cv2.FONT_HERSHEY_SIMPLEX, 0.6, TEXT_BGR, 1, cv2.LINE_AA)
     y = 30 + h + 22
-    entries = [("line", SLAM_BGR, "slam/pose trajectory"), ("line", TRUTH_BGR, "sim/truth robot_map"),
-               ("line", tuple(int(v) for v in PATH_NEW_BGR), f"planned paths ({n_paths}, older lighter)"),
-               ("goal", GOAL_BGR, "goal"), ("pause", PAUSE_BGR, "rate pause (mapping paused)"),
-               ("lost", LOST_BGR, "tracking lost"), ("box", OCCUPIED_BGR, "occupied"),
-               ("box", FREE_BGR, "free"), ("box", UNKNOWN_BGR, "unknown")]
     for k, (kind, colour, text) in enumerate(entries):
         x = 10 + (k % 3) * 250
         yy = y + (k // 3) * 26
@@ -307,6 +424,11 @@ def _decorate(img: np.ndarray, px_per_m: float, rec: ScannedRecording, n_paths: 
                           True, colour, 2, cv2.LINE_AA)
         elif kind == "lost":
             cv2.drawMarker(out, (x + 14, yy - 5), colour, cv2.MARKER_TILTED_CROSS, 14, 2, cv2.LINE_AA)
+        elif kind == "person":
+            cv2.line(out, (x, yy - 5), (x + 20, yy - 5), colour, 1, cv2.LINE_AA)
+            cv2.circle(out, (x + 22, yy - 5), 6, colour, -1, cv2.LINE_AA)
+        elif kind == "placed":
+            cv2.rectangle(out, (x + 6, yy - 12), (x + 22, yy + 2), colour, 2)
         else:
             cv2.rectangle(out, (x + 6, yy - 12), (x + 22, yy + 2), colour, -1)
             cv2.rectangle(out, (x + 6, yy - 12), (x + 22, yy + 2), TEXT_BGR, 1)

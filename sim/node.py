@@ -16,6 +16,7 @@ Two modes:
 from __future__ import annotations
 
 import logging
+import math
 import threading
 from dataclasses import dataclass
 from typing import Any, Literal, overload
@@ -47,6 +48,23 @@ SIM_BATTERY_V = 25.2
 
 
 @dataclass(frozen=True)
+class TruthObject:
+    """A person, or a box or cylinder the run's starting world does not have, where it is (map frame).
+
+    What a recording needs to show what the robot was reacting to: the static world is the map, these
+    are the things that came, went or walked about.
+    """
+
+    name: str
+    kind: str  # "person", "box" or "cylinder" (sim.edits.KINDS)
+    pose_map: tuple[float, float, float]  # centre x_m, y_m; yaw_rad turns a box, 0 for round things
+    height_m: float
+    z_min_m: float = 0.0
+    radius_m: float = 0.0  # person, cylinder
+    size_xy_m: tuple[float, float] = (0.0, 0.0)  # box, along its own axes
+
+
+@dataclass(frozen=True)
 class Truth:
     """Ground truth after one step (world and map frame), the contact record and the wheel odometry.
 
@@ -69,6 +87,7 @@ class Truth:
     contact_obstacle: str = ""  # "box 'crate'" while in contact, else empty
     measured_speed_mps: float = 0.0
     measured_yaw_rate_rps: float = 0.0
+    objects: tuple[TruthObject, ...] = ()  # people, and boxes/cylinders added or moved since the start
 
 
 def _command(motor_cmd: Any) -> tuple[float, float]:
@@ -86,13 +105,15 @@ class SimCore:
 
     The world may change during a run (:meth:`add_box`, :meth:`add_cylinder`, :meth:`add_actor`,
     :meth:`move_object`, :meth:`remove_object`, all in the world frame): ``world`` is always the current
-    World, and the next step collides with it and renders it. Actors are placed at each step's sim time
-    (:attr:`time_s`, seconds since ``start_ns``) before the contact check and the render.
+    World, and the next step collides with it and renders it; ``initial_world`` is the one the run
+    started with, so the truth can say what changed (:attr:`Truth.objects`). Actors are placed at each
+    step's sim time (:attr:`time_s`, seconds since ``start_ns``) before the contact check and the render.
     """
 
     def __init__(self, world: World, params: RobotParams | None = None,
                  intrinsics: Intrinsics = D455_640x480, seed: int = 0, start_ns: int = 0) -> None:
         self.world = world
+        self.initial_world = world
         self.params = params or RobotParams()
         self.intrinsics = intrinsics
         self.renderer = Renderer(world, intrinsics, seed=seed, t_s=0.0)
@@ -107,6 +128,7 @@ class SimCore:
         # Its own stream: the odometry noise leaves the trajectory of a seed unchanged.
         self._odometry_rng = np.random.default_rng([int(seed), 0x0D0])
         self._measured = (0.0, 0.0)
+        self._placed: tuple[World, tuple[TruthObject, ...]] = (world, ())  # world -> its placed objects
 
     @overload
     def step(self, motor_cmd: Any, dt_s: float, render: Literal[True] = ...,
@@ -234,7 +256,40 @@ class SimCore:
             min_clearance_m=nearest_obstacle(self.world, state.x, state.y, self.params.body_height_m,
                                              self.time_s).clearance_m - self.params.radius_m,
             contact_obstacle=self.contact_obstacle if self.in_collision else "",
-            measured_speed_mps=self._measured[0], measured_yaw_rate_rps=self._measured[1])
+            measured_speed_mps=self._measured[0], measured_yaw_rate_rps=self._measured[1],
+            objects=self.dynamic_objects())
+
+    def dynamic_objects(self) -> tuple[TruthObject, ...]:
+        """Every actor where it is now, then the boxes and cylinders the run's starting world does not
+        have as they are (added, or moved since), all in the map frame."""
+        t_s = self.time_s
+        people = tuple(TruthObject(a.name, "person", self._to_map(a.position(t_s), None), a.height_m,
+                                   radius_m=a.radius_m) for a in self.world.actors)
+        return people + self._placed_objects()
+
+    def _placed_objects(self) -> tuple[TruthObject, ...]:
+        """The boxes and cylinders not in the starting world as they were there, once per world value
+        (a World changes only by being replaced, sim.edits)."""
+        if self._placed[0] is not self.world:
+            start = self.initial_world
+            boxes = tuple(TruthObject(b.name, "box", self._to_map(b.centre_xy, b.yaw_rad), b.height_m, b.z_min_m,
+                                      size_xy_m=b.size_xy) for b in self.world.boxes if b not in start.boxes)
+            cylinders = tuple(TruthObject(c.name, "cylinder", self._to_map(c.centre_xy, None), c.height_m, c.z_min_m,
+                                          radius_m=c.radius_m)
+                              for c in self.world.cylinders if c not in start.cylinders)
+            self._placed = (self.world, boxes + cylinders)
+        return self._placed[1]
+
+    def _to_map(self, xy_world: tuple[float, float], yaw_world: float | None) -> tuple[float, float, float]:
+        """A world-frame centre and yaw as (x_m, y_m, yaw_rad) in the map frame; no yaw (a round object
+        has none to turn) is 0."""
+        T = self.T_map_world
+        x = float(T[0, 0] * xy_world[0] + T[0, 1] * xy_world[1] + T[0, 3])
+        y = float(T[1, 0] * xy_world[0] + T[1, 1] * xy_world[1] + T[1, 3])
+        if yaw_world is None:
+            return x, y, 0.0
+        yaw = yaw_world + math.atan2(T[1, 0], T[0, 0])
+        return x, y, math.atan2(math.sin(yaw), math.cos(yaw))
 
 
 # --- bus messages -----------------------------------------------------------------------------
@@ -259,6 +314,11 @@ def truth_to_msg(truth: Truth):
     msg.collisions = truth.contacts
     msg.min_clearance_m = truth.min_clearance_m
     msg.contact_obstacle = truth.contact_obstacle
+    for o in truth.objects:
+        msg.objects.add(name=o.name, kind=o.kind, pose_map=m.Pose2D(x_m=o.pose_map[0], y_m=o.pose_map[1],
+                                                                    yaw_rad=o.pose_map[2]),
+                        radius_m=o.radius_m, size_x_m=o.size_xy_m[0], size_y_m=o.size_xy_m[1],
+                        height_m=o.height_m, z_min_m=o.z_min_m)
     return msg
 
 

@@ -20,6 +20,8 @@ from mcap_protobuf.decoder import DecoderFactory
 REPO = Path(__file__).resolve().parents[2]
 LAYOUT = REPO / "docs" / "foxglove-layout.json"
 MISSION = REPO / "missions" / "reach_goal.yaml"
+# Layout topics a run has only when people or placed objects are in it (test_foxglove_objects.py).
+ONLY_WITH_OBJECTS = {"sim/objects"}
 
 FOXGLOVE_SCHEMAS = {"foxglove.FrameTransforms", "foxglove.PoseInFrame", "foxglove.CompressedImage",
                     "foxglove.RawImage", "foxglove.CameraCalibration", "foxglove.SceneUpdate", "foxglove.Grid",
@@ -65,7 +67,7 @@ class Opened:
     def check(self) -> None:
         assert self.decoded == self.message_count > 0, "every message decodes"
         assert FOXGLOVE_SCHEMAS <= set(self.schemas.values()), FOXGLOVE_SCHEMAS - set(self.schemas.values())
-        missing = layout_topics() - set(self.schemas)
+        missing = layout_topics() - set(self.schemas) - ONLY_WITH_OBJECTS
         assert not missing, f"the layout names topics the file does not have: {missing}"
         late = {t: gap for t, gap in self.worst_stamp_gap_s.items() if gap > 1.0}
         assert not late, f"header stamps more than 1 s from log times: {late}"
