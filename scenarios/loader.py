@@ -288,6 +288,9 @@ class _Checker:
         for i, event in enumerate(events):
             ((action, args),) = event["do"].items()
             if action in ("spawn_box", "spawn_cylinder", "actor"):
+                if args["name"] in names:
+                    self.error(["events", i, "do", action, "name"],
+                               f"world '{world.name}' already has an object '{args['name']}' (names are unique)")
                 names.add(args["name"])
             elif action in ("move", "remove"):
                 name = args["name"]

@@ -12,6 +12,7 @@ import json
 from typing import Any
 
 from sim.faults import NODES, ROUTED_TOPICS
+from sim.world import TEXTURES
 
 SCHEMA_ID = "https://sk8o.invalid/scenario.schema.json"
 
@@ -70,10 +71,10 @@ _BOX = {"type": "object", "additionalProperties": False, "required": ["name", "c
         "properties": {"name": {"type": "string", "minLength": 1}, "centre": _POINT,
                        "size": {**_POINT, "description": "[x, y] extent in metres"},
                        "height_m": _POSITIVE, "z_min_m": _NON_NEGATIVE, "yaw_deg": _NUMBER,
-                       "texture": {"type": "string"}, "frame": _FRAME}}
+                       "texture": {"enum": list(TEXTURES)}, "frame": _FRAME}}
 _CYLINDER = {"type": "object", "additionalProperties": False, "required": ["name", "centre", "radius_m", "height_m"],
              "properties": {"name": {"type": "string", "minLength": 1}, "centre": _POINT, "radius_m": _POSITIVE,
-                            "height_m": _POSITIVE, "z_min_m": _NON_NEGATIVE, "texture": {"type": "string"},
+                            "height_m": _POSITIVE, "z_min_m": _NON_NEGATIVE, "texture": {"enum": list(TEXTURES)},
                             "frame": _FRAME}}
 _ACTOR = {"description": "a person walking a path at a speed (rendered in colour and depth, with collision)",
           "type": "object", "additionalProperties": False, "required": ["name", "path", "speed_mps"],

@@ -191,9 +191,11 @@ events:
   - do: {{remove: {{name: droped}}}}
   - do: {{remove: {{name: dropped}}}}
   - do: {{move: {{name: dropped, to: [3, 3]}}}}
+  - do: {{spawn_cylinder: {{name: crate, centre: [1, 1], radius_m: 0.2, height_m: 0.5}}}}
 """)
     errors = _errors(path)
-    assert len(errors) == 2, errors
+    assert len(errors) == 3, errors
+    assert ":10:" in errors[2] and "world 'lab' already has an object 'crate'" in errors[2]
     assert ":7:19:" in errors[0] and "events[2].do.remove.name: no object 'droped' in world 'lab'" in errors[0]
     assert "did you mean dropped?" in errors[0]
     assert ":9:" in errors[1] and "events[4].do.move.name: no object 'dropped'" in errors[1]
