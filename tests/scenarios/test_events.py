@@ -1,7 +1,8 @@
 """Scenario events in real lockstep runs: faults stop the robot within the limits and the run says so.
 
 Each run is the default mission in the lab at 160x120 on the simulator's true pose (decisions, not
-perception), read back from its recording. The limits are the product's: a pose older than
+perception), read back from its recording; the shipped scenarios' tests read the recordings of the
+suite's own run (tests/scenarios/conftest.py, 320x240). The limits are the product's: a pose older than
 STALE_POSE_S stops the motors, and the stop reaches cmd/motors within one control period.
 """
 
@@ -48,13 +49,12 @@ def _still(rows, start_s: float, end_s: float) -> list[tuple[float, float, float
     return [row for row in rows if start_s <= row[0] < end_s and (row[1] != 0.0 or row[2] != 0.0)]
 
 
-def test_a_node_killed_mid_drive_stops_the_robot_then_the_restart_lets_it_finish(tmp_path):
-    (spec,) = expand(load_scenario(REPO / "missions" / "scenarios" / "node_killed.yaml"), FAST)
-    result = execute_run(spec, tmp_path, picture=False)
-    assert result.passed, result.failures
-    (kill_s, kill), (restart_s, restart) = _event_times(result.recording)
+def test_a_node_killed_mid_drive_stops_the_robot_then_the_restart_lets_it_finish(shipped_suite):
+    """The shipped node_killed scenario's run in the suite (its verdict is test_scenarios.py's)."""
+    recording = shipped_suite.recording("node_killed")
+    (kill_s, kill), (restart_s, restart) = _event_times(recording)
     assert "killed" in kill and "restarted" in restart and restart_s - kill_s == pytest.approx(4.0, abs=0.07)
-    rows = _motors(result.recording)
+    rows = _motors(recording)
     assert [r for r in rows if kill_s - 1.0 <= r[0] < kill_s and r[1] > 0.1], "it was driving when perception died"
     assert _still(rows, kill_s + STOP_WITHIN_S, restart_s) == []
     assert [r for r in rows if r[0] > restart_s and r[1] > 0.1], "it drove on after the restart"
@@ -93,7 +93,7 @@ def test_late_or_mis_stamped_poses_never_let_the_robot_move(tmp_path, fault):
     assert result.summary["result"] == "failed"
 
 
-def test_a_person_crossing_ahead_is_seen_and_never_touched(tmp_path):
+def test_a_person_crossing_ahead_is_seen_and_never_touched(shipped_suite):
     """The shipped scenario's person really walks across the robot's way (within 1.5 m of it), and the
     robot keeps more than the two radii from them: it waited or went round."""
     import math
@@ -101,10 +101,9 @@ def test_a_person_crossing_ahead_is_seen_and_never_touched(tmp_path):
     from sim.actors import Actor
     from sim.world import load_world
 
-    (spec,) = expand(load_scenario(REPO / "missions" / "scenarios" / "person_crossing.yaml"), FAST)
-    result = execute_run(spec, tmp_path, picture=False)
-    assert result.passed, result.failures
-    (start_s, text), = _event_times(result.recording)
+    (spec,) = expand(load_scenario(REPO / "missions" / "scenarios" / "person_crossing.yaml"))
+    recording = shipped_suite.recording("person_crossing")
+    (start_s, text), = _event_times(recording)
     assert "person 'visitor' starts walking" in text
     event = spec.events[0]["do"]["actor"]
     x0, y0, yaw = load_world("lab").start_pose
@@ -112,7 +111,7 @@ def test_a_person_crossing_ahead_is_seen_and_never_touched(tmp_path):
     path = tuple((x0 + c * x - s * y, y0 + s * x + c * y) for x, y in event["path"])
     person = Actor("visitor", path, event["speed_mps"], start_s=start_s)
     gaps = []
-    for rec in read_messages(result.recording, topics=["sim/truth"]):
+    for rec in read_messages(recording, topics=["sim/truth"]):
         truth = rec.decode()
         px, py = person.position(rec.log_time_ns / 1e9)
         gaps.append(math.hypot(truth.robot_world.x_m - px, truth.robot_world.y_m - py))

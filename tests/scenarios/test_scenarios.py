@@ -19,28 +19,15 @@ import pytest
 from scenarios.expand import RunOptions
 from scenarios.suite import load_suite, run_suite
 from tests.conftest import REPO, python_env
+from tests.scenarios.conftest import SCENARIOS
 
-SCENARIOS = REPO / "missions" / "scenarios"
 RUN_IDS = [spec.run_id for spec in load_suite([SCENARIOS]).specs]
 
 
 @pytest.fixture(scope="module")
-def suite(tmp_path_factory):
-    """`sk8o test` over the shipped scenarios, once for the module: (exit status, stderr, junit, report)."""
-    out = tmp_path_factory.mktemp("suite")
-    junit, report = out / "out.xml", out / "report"
-    done = subprocess.run([sys.executable, "-m", "sk8o.cli", "test", str(SCENARIOS), "-j", "2",
-                           "--resolution", "320x240", "--out", str(out / "runs"), "--junit", str(junit),
-                           "--report", str(report)], capture_output=True, text=True, env=python_env(),
-                          cwd=out, timeout=1500)
-    return done.returncode, done.stderr, junit, report / "index.html"
-
-
-@pytest.fixture(scope="module")
-def cases(suite):
-    _, stderr, junit, _ = suite
-    assert junit.exists(), stderr[-3000:]
-    return {case.get("name"): case for case in ET.parse(junit).getroot().iter("testcase")}
+def cases(shipped_suite):
+    assert shipped_suite.junit.exists(), shipped_suite.stderr[-3000:]
+    return {case.get("name"): case for case in ET.parse(shipped_suite.junit).getroot().iter("testcase")}
 
 
 @pytest.mark.parametrize("run_id", RUN_IDS)
@@ -50,8 +37,8 @@ def test_each_scenario_run_meets_its_expectations(cases, run_id):
     assert not problems, "\n".join(problems)
 
 
-def test_the_command_passes_and_reports_every_run(suite, cases):
-    status, stderr, _, report = suite
+def test_the_command_passes_and_reports_every_run(shipped_suite, cases):
+    status, stderr, report = shipped_suite.status, shipped_suite.stderr, shipped_suite.report
     assert status == 0, stderr[-3000:]
     assert sorted(cases) == sorted(RUN_IDS)
     assert f"{len(RUN_IDS)} run(s): {len(RUN_IDS)} passed, 0 failed, 0 error(s)" in stderr
@@ -59,13 +46,13 @@ def test_the_command_passes_and_reports_every_run(suite, cases):
     assert report.exists()
 
 
-def test_the_report_opens_in_chromium_with_every_run_and_picture(suite):
+def test_the_report_opens_in_chromium_with_every_run_and_picture(shipped_suite):
     from tests import webdriver
     from tests.scenarios.report_browser import check_report_in_browser
 
     if webdriver.missing():
         pytest.skip(webdriver.missing())
-    page = check_report_in_browser(suite[3])
+    page = check_report_in_browser(shipped_suite.report)
     assert sorted(page["run_ids"]) == sorted(RUN_IDS)
     assert set(page["outcomes"]) == {"passed"}
     assert page["images"] == len(RUN_IDS) and page["images_broken"] == []
