@@ -122,6 +122,12 @@ def run(args: argparse.Namespace) -> int:
     if not args.mission.exists():
         print(f"sk8o sim: {args.mission}: no such mission file", file=sys.stderr)
         return 2
+    from scenarios.loader import is_scenario_file
+
+    if args.mission.is_file() and is_scenario_file(args.mission):
+        print(f"sk8o sim: {args.mission} is a scenario file, not a mission: run it with 'sk8o test {args.mission}'",
+              file=sys.stderr)
+        return 2
     if args.processes:
         return _run_processes(args)
     record = None

@@ -1,4 +1,4 @@
-"""`sk8o validate FILE...`: check mission files, and the worlds they name, before anything runs; every error."""
+"""`sk8o validate FILE...`: check mission (and scenario) files, and the worlds they name, before anything runs."""
 
 from __future__ import annotations
 
@@ -19,8 +19,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "$references and subtrees, and the world each one names (a shipped world such as 'lab', "
                     "or a world file, read relative to the mission file's folder). A file past the limits "
                     f"(at most {kib(MAX_FILE_BYTES)}, {MAX_TREE_NODES} nodes after subtree expansion; see the "
-                    "Limits section of docs/mission-language.md) is refused with one error. Prints every "
-                    "error as file:line:column and exits 1 if any.")
+                    "Limits section of docs/mission-language.md) is refused with one error. A scenario file "
+                    "(top-level 'scenario:' key, docs/scenarios.md) is checked as `sk8o test` loads it. Prints "
+                    "every error as file:line:column and exits 1 if any.")
     parser.add_argument("files", nargs="+", metavar="FILE", help="mission YAML files (a folder: its *.yaml)")
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="NAME=VALUE",
                         help="override a mission parameter, e.g. --set goal.x=4.0 (repeatable)")
@@ -37,6 +38,16 @@ def _expand(paths: list[str]) -> list[str]:
     return files
 
 
+def _scenario_errors(file: str) -> list:
+    from scenarios.loader import ScenarioErrors, load_scenario
+
+    try:
+        load_scenario(file)
+    except ScenarioErrors as exc:
+        return exc.errors
+    return []
+
+
 def run(args: argparse.Namespace) -> int:
     """Validate each file; 0 when all are valid, 1 when any has an error, 2 when a file is missing."""
     failed = 0
@@ -47,8 +58,10 @@ def run(args: argparse.Namespace) -> int:
         for f in missing:
             print(f"sk8o validate: {f}: no such file", file=sys.stderr)
         return 2
+    from scenarios.loader import is_scenario_file  # jsonschema: only when something is validated
+
     for file in args.files:
-        errors = validate_file(file, args.overrides)
+        errors = _scenario_errors(file) if is_scenario_file(Path(file)) else validate_file(file, args.overrides)
         for error in errors:
             print(error, file=sys.stderr)
         if errors:

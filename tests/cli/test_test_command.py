@@ -56,3 +56,18 @@ def test_list_shows_the_expanded_runs(tmp_path, capsys):
     assert code == 0
     assert [line.split()[0] for line in out.splitlines()[:3]] == ["s[seed=0]", "s[seed=1]", "s[seed=2]"]
     assert "3 run(s) from 1 file(s)" in out
+
+
+def test_validate_checks_scenario_files_as_sk8o_test_loads_them(tmp_path, capsys):
+    code, out, _ = _sk8o(["validate", str(REPO / "missions" / "scenarios")], capsys)
+    assert code == 0 and out.count(": ok") == len(list((REPO / "missions" / "scenarios").glob("*.yaml")))
+    (tmp_path / "s.yaml").write_text(f"scenario: {{name: s}}\nmission: {MISSION}\nworld: labb\n", encoding="utf-8")
+    code, _, err = _sk8o(["validate", str(tmp_path / "s.yaml")], capsys)
+    assert code == 1 and f"{tmp_path / 's.yaml'}:3:1: error: world: the world does not load" in err
+
+
+def test_sim_on_a_scenario_file_points_at_sk8o_test(capsys):
+    path = REPO / "missions" / "scenarios" / "thesis_lab.yaml"
+    code, _, err = _sk8o(["sim", str(path), "--no-record"], capsys)
+    assert code == 2 and err.strip() == f"sk8o sim: {path} is a scenario file, not a mission: run it with " \
+                                        f"'sk8o test {path}'"
