@@ -34,6 +34,8 @@ __all__ = ["load_scenario", "find_scenario_files", "is_scenario_file", "Scenario
 
 ScenarioErrors = MissionErrors
 _VALIDATOR = jsonschema.Draft202012Validator(scenario_schema())
+MAX_RUNS = 10_000
+"""Runs one scenario may expand to: every combination of its `vary:` lists is a run."""
 _SCENARIO_KEY = re.compile(r"^scenario\s*:", re.MULTILINE)
 
 
@@ -207,6 +209,10 @@ class _Checker:
         if isinstance(vary.get("world"), list):  # each resolved as the scenario's own world is
             vary["world"] = [self.world(item, ["vary", "world", i]) for i, item in enumerate(vary["world"])]
         self.varied_parameters(doc.get("vary", {}).get("parameters", {}), mission_path, mission_text)
+        runs = _run_count(doc.get("vary", {}))
+        if runs > MAX_RUNS:
+            self.error(["vary"], f"the variations make {runs} runs, more than the {MAX_RUNS} a scenario may have; "
+                                 "split it into several files")
         expect = doc.get("expect", {})
         if "reason" in expect:
             try:
@@ -346,6 +352,20 @@ class _Checker:
                 if wanted not in names:
                     self.error([*path, name], f"expected one of {', '.join(names)}, got '{wanted}'",
                                suggestion=nearest(wanted, names))
+
+
+def _run_count(vary: dict[str, Any]) -> int:
+    """How many runs `vary:` makes, without making them."""
+    count = 1
+    for key in ("seed", "world"):
+        value = vary.get(key)
+        if isinstance(value, dict):
+            count *= int(value.get("count", 1))
+        elif isinstance(value, list):
+            count *= len(value)
+    for values in vary.get("parameters", {}).values():
+        count *= len(values)
+    return count
 
 
 def _is_comparison(value: dict[str, Any]) -> bool:

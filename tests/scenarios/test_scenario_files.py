@@ -199,3 +199,14 @@ events:
     assert ":7:19:" in errors[0] and "events[2].do.remove.name: no object 'droped' in world 'lab'" in errors[0]
     assert "did you mean dropped?" in errors[0]
     assert ":9:" in errors[1] and "events[4].do.move.name: no object 'dropped'" in errors[1]
+
+
+def test_variations_that_multiply_past_the_bound_are_refused_before_expanding(tmp_path):
+    path = _write(tmp_path, f"""scenario: {{name: huge}}
+mission: {MISSION}
+vary:
+  seed: {{count: 10000}}
+  world: {{generate: office, count: 10000}}
+""")
+    (error,) = _errors(path)
+    assert ":3:1: error: vary: the variations make 100000000 runs, more than the 10000" in error
