@@ -146,6 +146,11 @@ def _card(result: RunResult, anchor: str, pictures: _Pictures, out_dir: Path) ->
         parts.append(f'<p class="muted">picture {escape(result.picture)} not found</p>')
     if result.failures:
         parts.append('<ul class="failures">' + "".join(f"<li>{escape(f)}</li>" for f in result.failures) + "</ul>")
+    events = result.summary.get("events") or []  # what the scenario's events did, and when
+    faults = result.summary.get("faults") or {}
+    if events or faults:
+        lines = [str(e) for e in events] + [f"{what}: {count} messages" for what, count in faults.items()]
+        parts.append('<ul class="events">' + "".join(f"<li>{escape(line)}</li>" for line in lines) + "</ul>")
     facts = [(label, escape(figure(result.summary, key))) for key, label in KEY_FIGURES]
     facts += [("run wall time (s)", f"{result.wall_s:.2f}"), ("worker", escape(result.worker or MISSING)),
               ("recording", _file_link(result.recording, out_dir))]

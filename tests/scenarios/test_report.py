@@ -130,3 +130,18 @@ def test_an_empty_run_list_is_still_a_page(tmp_path):
     text = write_report([], tmp_path).read_text(encoding="utf-8")
     assert "no runs" in text and 'class="scenario"' not in text
     assert not (tmp_path / "pictures").exists()
+
+
+def test_a_runs_events_and_faults_are_listed_on_its_card(tmp_path):
+    from scenarios.results import PASSED, RunResult
+
+    summary = {"result": "succeeded", "events": ["t=9.07 s a person crosses (actor)"],
+               "faults": {"dropped slam/pose": 30}}
+    text = write_report([RunResult("s", "s", "s.yaml", {}, PASSED, summary=summary)], tmp_path).read_text("utf-8")
+    events = re.search(r'<ul class="events">(.*?)</ul>', text, re.S)
+    assert events is not None
+    assert "t=9.07 s a person crosses (actor)" in events.group(1)
+    assert "dropped slam/pose: 30 messages" in events.group(1)
+    plain = write_report([RunResult("q", "q", "q.yaml", {}, PASSED, summary={"result": "succeeded"})],
+                         tmp_path / "plain").read_text("utf-8")
+    assert 'class="events"' not in plain
