@@ -25,7 +25,8 @@ from debug.tree_picture import layout_tree, write_png
 
 # Topics decoded for the timeline; everything else (camera frames, grids, poses) is only counted.
 TIMELINE_TOPICS = ("executive/tree", "executive/status", "slam/tracking", "plan/path", "perception/control",
-                   "cmd/motors", "cmd/estop", "cmd/estop/clear", "sim/truth", "diagnostics", "executive/command")
+                   "cmd/motors", "cmd/estop", "cmd/estop/clear", "sim/truth", "diagnostics", "executive/command",
+                   "log")
 # Inputs a tick refers to, looked up when the tree at an instant is shown.
 INPUT_TOPICS = ("slam/pose", "slam/tracking", "map/grid", "perception/floor", "perception/status",
                 "robot/state", "executive/command")
@@ -38,7 +39,7 @@ class NoTreeError(RecordingError):
 @dataclass
 class Event:
     t_s: float
-    kind: str  # node, mission, tracking, replan, mapping, watchdog, estop, contact, diagnostics, operator
+    kind: str  # node, mission, tracking, replan, mapping, watchdog, estop, contact, diagnostics, operator, scenario
     text: str
     tick: int = 0
 
@@ -156,6 +157,9 @@ def inspect_recording(path: str | Path, scanned: ScannedRecording | None = None)
             goal = f" ({c.goal.x:g}, {c.goal.y:g})" if c.action == m.OperatorCommand.SET_GOAL else ""
             events.append(Event(t_s, "operator", f"{action}{goal} from {c.sender or 'operator'}"
                                 + (f": {c.reason}" if c.reason else "")))
+        elif r.topic == "log":
+            if msg.name == "scenario":  # what a scenario event did (scenarios/events.py), among the decisions
+                events.append(Event(t_s, "scenario", msg.message.removeprefix("scenario: ")))
         elif r.topic == "diagnostics":
             d = msg
             reports[d.node] = d

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from common.recording import read_messages
+from debug.inspect import inspect_recording
 from robot.arbiter import Arbiter
 from scenarios.execute import execute_run
 from scenarios.expand import RunOptions, expand
@@ -82,6 +83,10 @@ def test_dropped_poses_stop_the_robot_and_are_counted(tmp_path):
     assert result.summary["faults"]["dropped slam/pose"] == pytest.approx(2.0 / PERIOD_S, abs=1)
     poses = [r.log_time_ns / 1e9 for r in read_messages(result.recording, topics=["slam/pose"])]
     assert not [t for t in poses if drop_s <= t < drop_s + 2.0 - 1e-6], "a dropped pose reached the recorder"
+    timeline = [(e.t_s, e.text) for e in inspect_recording(result.recording).events if e.kind == "scenario"]
+    # inspect counts from the recording's first message, one control period after sim time zero
+    assert timeline == [(pytest.approx(drop_s - PERIOD_S, abs=1e-3), "event 1: 'slam/pose' dropped for 2.0 s")], \
+        "sk8o inspect shows the event among the decisions"
 
 
 @pytest.mark.parametrize("fault", ["delay_topic: {topic: slam/pose, by_s: 0.5}",
