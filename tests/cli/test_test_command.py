@@ -4,19 +4,13 @@ from __future__ import annotations
 
 import pytest
 
-from sk8o.cli import main
+from tests.cli_kit import run_sk8o
 from tests.conftest import REPO
 
 MISSION = (REPO / "missions" / "reach_goal.yaml").as_posix()
 
 
-def _sk8o(argv: list[str], capsys) -> tuple[int, str, str]:
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code if isinstance(exc.code, int) else 1
-    out = capsys.readouterr()
-    return code, out.out, out.err
+_sk8o = run_sk8o
 
 
 @pytest.mark.parametrize("args, says", [

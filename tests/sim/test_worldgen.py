@@ -20,8 +20,8 @@ from sim.world import MAX_WORLD_BYTES, load_world
 from sim.worldgen import KINDS, WorldGenError, generate_world, generated_world
 from sim.worldgen_layout import MAX_SOLIDS
 from sim.worldgen_maze import maze_passages
-from sk8o.cli import main
 from sk8o.commands.world import KIND_NAMES
+from tests.cli_kit import run_sk8o
 from tests.conftest import REPO, python_env
 
 SEEDS = (0, 1, 2, 3)
@@ -33,13 +33,7 @@ def _write(tmp_path, text, name="w.yaml"):
     return path
 
 
-def _sk8o(argv, capsys):
-    try:
-        code = main(argv)
-    except SystemExit as exc:
-        code = exc.code if isinstance(exc.code, int) else 1
-    out = capsys.readouterr()
-    return code, out.out, out.err
+_sk8o = run_sk8o
 
 
 def _one_line(err: str) -> str:
