@@ -35,9 +35,9 @@ def main() -> None:
         tick_ms.append((time.perf_counter() - t0) * 1e3)
         return result
 
-    def timed_publish(result):
+    def timed_publish(result, heard=None):
         t0 = time.perf_counter()
-        publish(result)
+        publish(result, heard)
         publish_ms.append((time.perf_counter() - t0) * 1e3)
 
     runner.executive.tick = timed_tick

@@ -9,9 +9,10 @@ from __future__ import annotations
 import logging
 import threading
 import time
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 from foxglove_schemas_protobuf.Log_pb2 import Log
+from google.protobuf.message import Message
 
 from bus import Bus, Clock, Node
 from bus_schemas import sk8o_msgs_pb2 as m
@@ -52,28 +53,35 @@ class ExecutivePublisher:
         for t in ("plan/path", "perception/control", "cmd/auto", "executive/tree", "executive/status", "log"):
             node.publisher(t)
 
-    def publish(self, result: TickResult) -> None:
+    def publish(self, result: TickResult, heard: Callable[[str, Message], None] | None = None) -> None:
+        """``heard(topic, msg)`` is told of every message as it is published (a lockstep run's listeners)."""
         now = result.command.timestamp.ToNanoseconds()
         n = self.node
+
+        def send(topic: str, msg: Message) -> None:
+            n.publish(topic, msg, now)
+            if heard is not None:
+                heard(topic, msg)
+
         for path in result.outputs.paths:
-            n.publish("plan/path", path, now)
+            send("plan/path", path)
         for request in result.outputs.perception:
-            n.publish("perception/control", request, now)
-        n.publish("cmd/auto", result.command, now)
-        n.publish("executive/tree", result.snapshot, now)
+            send("perception/control", request)
+        send("cmd/auto", result.command)
+        send("executive/tree", result.snapshot)
         for reply in result.replies[:-1]:  # verdicts a later command of the same tick replaced
             earlier = m.MissionStatus()
             earlier.CopyFrom(result.status)
-            n.publish("executive/status", reply.fill(earlier), now)
+            send("executive/status", reply.fill(earlier))
         # A verdict counts as a change (Executive.tick), so the sender gets its answer at once.
         if (result.status_changed or self._last_status_ns is None
                 or now - self._last_status_ns >= STATUS_PERIOD_NS):
-            n.publish("executive/status", result.status, now)
+            send("executive/status", result.status)
             self._last_status_ns = now
         for level, text in result.outputs.logs:
             line = Log(level=_LOG_LEVELS.get(level, Log.INFO), message=text, name="executive")
             line.timestamp.FromNanoseconds(now)
-            n.publish("log", line, now)
+            send("log", line)
 
     def publish_stop(self, executive: Executive, reason: str, now_ns: int) -> None:
         """Zero command and a final status, when the executive stops for any reason."""

@@ -244,6 +244,9 @@ class ScenarioRunner:
         for listener in self.listeners:
             listener(topic, msg, now_ns)
 
+    def _heard_now(self, topic: str, msg: object) -> None:
+        self._heard(topic, msg, self.clock.now_ns())
+
     def _on_command(self, received: Received) -> None:
         """An operator command from the bus (a Zenoh thread): recorded as received, with its sender's
         stamp and sequence (taps only see what the runner publishes), then applied by the next tick.
@@ -408,16 +411,8 @@ class ScenarioRunner:
             if self.faults.alive("executive"):
                 result = self.executive.tick(self.collector.take(now))
                 self.last_status = result.status
-                self.exec_out.publish(result)
+                self.exec_out.publish(result, heard=self._heard_now if self.listeners else None)
                 self.auditor.offer("executive/status", result.status, now)
-                if self.listeners:  # what the executive node published this tick, in its order
-                    for path in result.outputs.paths:
-                        self._heard("plan/path", path, now)
-                    for request in result.outputs.perception:
-                        self._heard("perception/control", request, now)
-                    self._heard("cmd/auto", result.command, now)
-                    self._heard("executive/tree", result.snapshot, now)
-                    self._heard("executive/status", result.status, now)
                 for request in result.outputs.perception:
                     if self.faults.alive("perception"):
                         self.pipeline.control(request)
