@@ -92,6 +92,10 @@ def run(args: argparse.Namespace) -> int:
             print(f"{spec.run_id}  ({spec.file})")
         print(f"{len(specs)} run(s) from {len(suite.files)} file(s)")
         return 0
+    unwritable = _unwritable(args)
+    if unwritable:  # before anything runs: a suite's results must not be lost at the end
+        print(f"sk8o test: {unwritable}", file=sys.stderr)
+        return 2
     if local_workers:
         where = f"a local Dask cluster of {local_workers} worker(s)"
     else:
@@ -124,16 +128,36 @@ def run(args: argparse.Namespace) -> int:
         return 2
     print(table.close(), file=sys.stderr)
     elapsed = time.perf_counter() - started
-    if args.junit:
-        from scenarios.junit import write_junit
+    try:
+        if args.junit:
+            from scenarios.junit import write_junit
 
-        write_junit(results, args.junit, total_wall_s=elapsed)
-        print(f"JUnit XML: {args.junit}", file=sys.stderr)
-    if args.report:
-        from scenarios.report import write_report
+            write_junit(results, args.junit, total_wall_s=elapsed)
+            print(f"JUnit XML: {args.junit}", file=sys.stderr)
+        if args.report:
+            from scenarios.report import write_report
 
-        print(f"report: {write_report(results, args.report, total_wall_s=elapsed)}", file=sys.stderr)
+            print(f"report: {write_report(results, args.report, total_wall_s=elapsed)}", file=sys.stderr)
+    except OSError as exc:  # the recordings and pictures are in --out whatever happens here
+        print(f"sk8o test: cannot write {exc.filename or 'the reports'}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
     return 0 if all(r.passed for r in results) else 1
+
+
+def _unwritable(args: argparse.Namespace) -> str | None:
+    """What of --out, --report and --junit cannot be written ("" when all can), checked by making the folders."""
+    folders = [("--out", args.out)] + ([("--report", args.report)] if args.report else []) + \
+        ([("--junit", args.junit.parent)] if args.junit else [])
+    for option, folder in folders:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            return f"{option} {folder}: cannot make the folder: {exc.strerror or exc}"
+        if not os.access(folder, os.W_OK):
+            return f"{option} {folder}: the folder is not writable"
+    if args.junit and args.junit.is_dir():
+        return f"--junit {args.junit} is a folder; name a file, e.g. {args.junit / 'junit.xml'}"
+    return None
 
 
 def _local_workers(address: str | None) -> int | None:

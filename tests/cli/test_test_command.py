@@ -65,3 +65,16 @@ def test_sim_on_a_scenario_file_points_at_sk8o_test(capsys):
     code, _, err = _sk8o(["sim", str(path), "--no-record"], capsys)
     assert code == 2 and err.strip() == f"sk8o sim: {path} is a scenario file, not a mission: run it with " \
                                         f"'sk8o test {path}'"
+
+
+@pytest.mark.parametrize("option", ["--out", "--report", "--junit"])
+def test_an_output_that_cannot_be_written_is_refused_before_anything_runs(tmp_path, capsys, option):
+    (tmp_path / "ok.yaml").write_text(f"scenario: {{name: ok}}\nmission: {MISSION}\n", encoding="utf-8")
+    (tmp_path / "afile").write_text("", encoding="utf-8")
+    blocked = tmp_path / "afile" / "x"
+    target = blocked / "j.xml" if option == "--junit" else blocked
+    out = [] if option == "--out" else ["--out", str(tmp_path / "out")]
+    code, _, err = _sk8o(["test", str(tmp_path / "ok.yaml"), *out, option, str(target)], capsys)
+    assert code == 2 and "Traceback" not in err
+    assert err.strip().splitlines()[-1].startswith(f"sk8o test: {option} {blocked}: cannot make the folder")
+    assert not list(tmp_path.rglob("*.mcap")), "nothing ran"
