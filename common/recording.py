@@ -6,6 +6,10 @@ the writer also writes the Foxglove well-known messages derived from each bus me
 poses, markers, camera images, the tree as text) at the source's log time, so the file shows the run
 in Foxglove as it is. The writer flushes a chunk at least every ``flush_period_s`` so a crash loses
 at most that much.
+
+A large message (a camera frame, a grid, an image preview) is written in a chunk of its own: the
+decision tools read the small messages (poses, trees, commands) and skip the large ones by the
+message index that follows each chunk, without decompressing them.
 """
 
 from __future__ import annotations
@@ -30,6 +34,8 @@ from common.foxglove_channels import DERIVED_TYPES, Derived, FoxgloveChannels
 
 PROFILE = "sk8o"
 CHUNK_SIZE = 64 * 1024
+# A message of at least this size gets a chunk of its own (see the module docstring).
+OWN_CHUNK_BYTES = 16 * 1024
 
 
 class RecordingError(RuntimeError):
@@ -45,6 +51,7 @@ class McapRecordingWriter:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file: IO[bytes] = open(self.path, "wb")
         self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+        self._own_chunk_bytes = min(OWN_CHUNK_BYTES, chunk_size)
         self._writer.start(profile=PROFILE, library="sk8o")
         if metadata:
             self._writer.add_metadata("sk8o", {k: str(v) for k, v in metadata.items()})
@@ -92,8 +99,9 @@ class McapRecordingWriter:
         with self._lock:
             if self._finished:
                 return
+            large = self._begin_large(data)
             channel = self._protobuf_channel(t.name, t.message_type)
-            self._add(channel, topic_name, data, log_time_ns, publish_time_ns, seq)
+            self._add(channel, topic_name, data, log_time_ns, publish_time_ns, seq, large)
             if self.foxglove is not None and self.foxglove.wants(topic_name):
                 self._add_derived(self.foxglove.derive_bytes(topic_name, data), log_time_ns, publish_time_ns)
 
@@ -109,8 +117,9 @@ class McapRecordingWriter:
     def _add_derived(self, derived: list[Derived], log_time_ns: int, publish_time_ns: int) -> None:
         for d in derived:
             seq = self._derived_seq[d.topic] = self._derived_seq.get(d.topic, 0) + 1
+            large = self._begin_large(d.data)
             self._add(self._protobuf_channel(d.topic, d.message_type), d.topic, d.data, log_time_ns,
-                      publish_time_ns, seq)
+                      publish_time_ns, seq, large)
             self.derived_messages += 1
             self.derived_bytes += len(d.data)
 
@@ -126,14 +135,25 @@ class McapRecordingWriter:
         with self._lock:
             if self._finished:
                 return
+            large = self._begin_large(data)
             channel = self._raw_channel(topic, encoding, schema_name, schema_encoding, schema_data)
             self._add(channel, topic, data, log_time_ns,
-                      log_time_ns if publish_time_ns is None else publish_time_ns, seq)
+                      log_time_ns if publish_time_ns is None else publish_time_ns, seq, large)
+
+    def _begin_large(self, data: bytes) -> bool:
+        """Close the open chunk before a large message, so that message (and its channel's record,
+        registered next) starts a chunk of its own. Called before the channel is registered."""
+        if len(data) < self._own_chunk_bytes:
+            return False
+        self._writer.flush()  # type: ignore[no-untyped-call]  # mcap's Writer.flush is unannotated
+        return True
 
     def _add(self, channel: int, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int,
-             seq: int) -> None:
+             seq: int, large: bool = False) -> None:
         self._writer.add_message(channel_id=channel, log_time=int(log_time_ns), data=data,
                                  publish_time=int(publish_time_ns), sequence=int(seq) & 0xFFFFFFFF)
+        if large:
+            self._writer.flush()  # type: ignore[no-untyped-call]  # the large message's chunk ends here
         self.messages += 1
         self.bytes += len(data)
         self.per_topic[topic] = self.per_topic.get(topic, 0) + 1

@@ -3,7 +3,10 @@
 Camera frames are the bulk of a recording; the decision tools count them and never decode them, which
 keeps a 10-minute recording's inspection well under the time of reading its frames. A zstd chunk is
 decompressed only as far as its records are needed: the frame that closes a live recording's chunk is
-counted from its header, and the rest of it is not decompressed. The MCAP data section is walked
+counted from its header, and the rest of it is not decompressed. A finished recording's channels are
+read from its summary first; then a chunk holding only topics not kept (sk8o writes each large
+message in a chunk of its own) is counted from the message index that follows it and never
+decompressed at all. The MCAP data section is walked
 here with struct offsets on a memory map (the mcap package's StreamReader parses every field of every
 record in Python, about four times slower on camera-heavy files). A record cut off by a crash ends
 the walk: the file reads up to its last complete record, finished or not.
@@ -67,14 +70,18 @@ class ScannedRecording:
 
 
 MAGIC = b"\x89MCAP0\r\n"
-OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK, OP_METADATA, OP_DATA_END = (
-    0x02, 0x03, 0x04, 0x05, 0x06, 0x0C, 0x0F)
+OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE, OP_CHUNK, OP_MESSAGE_INDEX, OP_METADATA, OP_DATA_END = (
+    0x02, 0x03, 0x04, 0x05, 0x06, 0x07, 0x0C, 0x0F)
+_FOOTER_SIZE = 1 + 8 + 20  # opcode, length, summary start, summary offset start, crc
 _HEAD = struct.Struct("<BQ")
 _MSG = struct.Struct("<HIQQ")  # channel id, sequence, log time, publish time
 _CHUNK = struct.Struct("<QQQI")  # start, end, uncompressed size, uncompressed crc
 _U16 = struct.Struct("<H")
 _U32 = struct.Struct("<I")
 _U64 = struct.Struct("<Q")
+_INDEX_ENTRY = struct.Struct("<QQ")
+# A chunk up to this size is decompressed whole: zstd decodes 128 KiB blocks, so streaming saves nothing.
+_WHOLE_CHUNK_BYTES = 256 * 1024  # log time, record offset in the uncompressed chunk
 
 
 def _string(buf, at: int) -> tuple[str, int]:
@@ -118,6 +125,9 @@ class _Walker:
         self.channels: dict[int, tuple[str, str, TopicCount, bool]] = {}
         self.first = True
         self.skipping = False  # some channel's messages are not kept: chunks are decompressed as needed
+        # Every channel is known from the summary: a chunk's message index alone can tell it holds
+        # nothing wanted (a chunk can carry another channel's record, so without the summary it cannot).
+        self.channels_from_summary = False
         self._zstd = zstandard.ZstdDecompressor()
 
     def walk(self, buf, start: int, end: int, top: bool) -> None:
@@ -143,17 +153,22 @@ class _Walker:
 
         Only the message header (the first _MSG.size bytes) is read unless the topic is kept.
         """
-        out = self.out
         channel_id, seq, log_ns, pub_ns = _MSG.unpack_from(buf, a)
         entry = self.channels.get(channel_id)
         if entry is None:
             return
-        topic, encoding, counted, kept = entry
+        self._count(entry[2], log_ns, b - a - _MSG.size)
+        if entry[3]:
+            self.out.messages.append(RecordedMessage(entry[0], bytes(buf[a + _MSG.size:b]), log_ns, pub_ns, seq,
+                                                     entry[1], entry[2].schema_name))
+
+    def _count(self, counted: TopicCount, log_ns: int, payload_bytes: int) -> None:
+        out = self.out
         if counted.count == 0:
             counted.first_ns = log_ns
         counted.count += 1
         counted.last_ns = log_ns
-        counted.bytes += b - a - _MSG.size
+        counted.bytes += payload_bytes
         if self.first:
             out.start_ns = out.end_ns = log_ns
             self.first = False
@@ -164,9 +179,6 @@ class _Walker:
                 out.end_ns = log_ns
             if self.until_ns is not None and log_ns > out.start_ns + self.until_ns:
                 raise _StopWalk
-        if kept:
-            out.messages.append(RecordedMessage(topic, bytes(buf[a + _MSG.size:b]), log_ns, pub_ns, seq,
-                                                encoding, counted.schema_name))
 
     def _chunk(self, buf, a: int, b: int) -> None:
         _, _, size, _ = _CHUNK.unpack_from(buf, a)
@@ -175,7 +187,9 @@ class _Walker:
         data = buf[pos + 8:pos + 8 + length]
         if pos + 8 + length > b:
             return
-        if compression == "zstd" and self.skipping:
+        if self.skipping and self.channels_from_summary and self._count_unwanted(buf, b, size):
+            return
+        if compression == "zstd" and self.skipping and size > _WHOLE_CHUNK_BYTES:
             self._zstd_chunk(data, size)
             return
         if compression == "zstd":
@@ -192,6 +206,33 @@ class _Walker:
         else:
             raise RecordingError(f"{self.out.path}: chunk compression '{compression}' is not supported")
         self.walk(records, 0, len(records), top=False)
+
+    def _count_unwanted(self, buf, at: int, size: int) -> bool:
+        """Count a chunk from the message index records at buf[at:] if it holds only topics not kept.
+
+        Returns False (nothing counted) when any of its channels is kept or unknown, or it has no index.
+        """
+        entries: list[tuple[int, int, TopicCount]] = []
+        channels = self.channels
+        for op, a, b in _records(buf, at, len(buf)):
+            if op != OP_MESSAGE_INDEX:
+                break
+            (channel_id,) = _U16.unpack_from(buf, a)
+            entry = channels.get(channel_id)
+            if entry is None or entry[3]:
+                return False
+            (length,) = _U32.unpack_from(buf, a + 2)
+            for k in range(a + 6, a + 6 + length, _INDEX_ENTRY.size):
+                log_ns, offset = _INDEX_ENTRY.unpack_from(buf, k)
+                entries.append((offset, log_ns, entry[2]))
+        if not entries:
+            return False
+        entries.sort(key=lambda e: e[0])
+        ends = [e[0] for e in entries[1:]] + [size]
+        record_overhead = _HEAD.size + _MSG.size
+        for (offset, log_ns, counted), end in zip(entries, ends):
+            self._count(counted, log_ns, end - offset - record_overhead)
+        return True
 
     def _zstd_chunk(self, data, size: int) -> None:
         """Walk a zstd chunk decompressing only as far as its records are needed.
@@ -265,6 +306,28 @@ class _Inflater:
                 self._done = True
 
 
+def _read_summary_channels(walker: _Walker, buf, size: int) -> bool:
+    """Register the schemas and channels of a finished recording's summary; False when it has none."""
+    if size < len(MAGIC) * 2 + _FOOTER_SIZE or bytes(buf[size - len(MAGIC):size]) != MAGIC:
+        return False
+    footer = size - len(MAGIC) - _FOOTER_SIZE
+    op, length = _HEAD.unpack_from(buf, footer)
+    if op != OP_FOOTER or length != _FOOTER_SIZE - _HEAD.size:
+        return False
+    (summary_start,) = _U64.unpack_from(buf, footer + _HEAD.size)
+    if summary_start == 0 or not len(MAGIC) <= summary_start <= footer:
+        return False
+    found = False
+    for op, a, _ in _records(buf, summary_start, footer):
+        if op == OP_SCHEMA:
+            (schema_id,) = _U16.unpack_from(buf, a)
+            walker.schema_names[schema_id], _ = _string(buf, a + 2)
+        elif op == OP_CHANNEL:
+            walker._channel(buf, a)
+            found = True
+    return found
+
+
 def scan(path: str | Path, keep: Iterable[str] = (), until_s: float | None = None) -> ScannedRecording:
     """Read ``path`` once (finished or cut off), keeping messages of topics matching ``keep``.
 
@@ -283,8 +346,11 @@ def scan(path: str | Path, keep: Iterable[str] = (), until_s: float | None = Non
             raise RecordingError(f"{path}: not an MCAP recording (no MCAP magic at the start)")
         # Closed by the garbage collector: slices handed out during the walk may still view it.
         buf = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+    view = memoryview(buf)
+    walker = _Walker(out, list(keep), until_s)
+    walker.channels_from_summary = _read_summary_channels(walker, view, size)
     try:
-        _Walker(out, list(keep), until_s).walk(memoryview(buf), len(MAGIC), size, top=True)
+        walker.walk(view, len(MAGIC), size, top=True)
     except _StopWalk:
         pass
     return out
