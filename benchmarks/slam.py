@@ -1,11 +1,17 @@
 """SLAM backends side by side on the simulator's lab drives at 640x480: ATE, lost frames, ms/frame.
 
+Each drive is rendered once and tracked at 1x, 2x and 3x the robot's motion per frame by taking
+every frame, every 2nd and every 3rd (``--speeds``), since a faster robot or a dropped frame looks
+to the tracker like a bigger step between images. ``spin_45dps`` (beyond the thesis' 30 deg/s)
+is part of the default set for the same reason.
+
 The default backend runs with OpenCV limited to one thread (the issue's "one core" goal).
 ORB-SLAM3 (optional, GPL-3) runs when pyorbslam3 is installed, with a vocabulary built here from
 a separate simulated drive (seed 1), since sk8o never downloads one; its own mapping and loop
-threads keep running in the background, so its ms/frame is the tracking call only.
+threads keep running in the background, so its ms/frame is the tracking call only. It is told
+the subsampled frame rate (15 Hz / speed), which its keyframe policy counts in.
 
-    python3 benchmarks/slam.py [--profiles straight_5m,spin_30dps] [--width 640]
+    python3 benchmarks/slam.py [--profiles straight_5m,spin_30dps] [--speeds 1,2,3] [--width 640]
 """
 
 from __future__ import annotations
@@ -21,13 +27,14 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from common.camera import D455_640x480
-from sk8o.commands.slam_eval import evaluate, sim_frames
+from common.camera import D455_640x480, Intrinsics
+from sk8o.commands.slam_eval import Frame, evaluate, sim_frames, start_pose
 
-PROFILES = ("straight_5m", "l_4m_3m", "circle_2m", "spin_30dps")
-GOAL_MS_P50 = 30.0
-GOAL_ATE_M = 0.02
-GOAL_ATE_RATIO = 1.5
+PROFILES = ("straight_5m", "l_4m_3m", "circle_2m", "spin_30dps", "spin_45dps")
+SPEEDS = (1, 2, 3)
+RATE_HZ = 15.0
+GOAL_MS_P50 = 15.0
+GOAL_ATE_RATIO = 1.2
 
 
 def _orbslam3_available() -> bool:
@@ -66,12 +73,83 @@ def _quiet_native_stdout(enabled: bool):
         os.close(devnull)
 
 
+def _render(profile: str, intrinsics: Intrinsics) -> list[Frame]:
+    """A lab drive's frames; the stress spins (not slam-eval drives) start where spin_30dps does."""
+    from sim.profiles import STRESS_PROFILES, generate_sequence
+    from sim.world import load_world
+
+    if profile not in STRESS_PROFILES:
+        return sim_frames("lab", profile, width=intrinsics.width)
+    drive = generate_sequence(load_world("lab"), STRESS_PROFILES[profile], intrinsics,
+                              start_pose=start_pose("lab", "spin_30dps"))
+    return [(f.colour, f.depth_m, f.stamp_ns * 1e-9, T) for f, T in drive]
+
+
+def _track(frames: list[Frame], intrinsics: Intrinsics, name: str, config: dict):
+    threads = cv2.getNumThreads()
+    if name == "orb":
+        cv2.setNumThreads(1)
+    try:
+        with _quiet_native_stdout(name == "orbslam3"):
+            return evaluate(frames, intrinsics, name, config)
+    finally:
+        cv2.setNumThreads(threads)
+
+
+def _cell(report) -> str:
+    if report is None:
+        return f"{'-':>5} {'-':>7} {'-':>7} {'-':>7}"
+    return (f"{report.frames_lost:>5} {report.ate_rmse_m * 100:>7.2f} {report.rpe_trans_m * 1000:>7.2f} "
+            f"{report.ms_p50:>7.1f}")
+
+
+def _ratio(orb, o3) -> float:
+    if o3 is None or not o3.ate_rmse_m > 0:
+        return float("nan")
+    return orb.ate_rmse_m / o3.ate_rmse_m
+
+
+def _print_table(rows: list[tuple[str, int, object, object]]) -> None:
+    side = f"{'lost':>5} {'ATE cm':>7} {'RPE mm':>7} {'p50 ms':>7}"
+    print(f"{'':<13} {'':>5} {'':>6}  {'orb':^29}  {'orbslam3':^29}")
+    header = f"{'sequence':<13} {'speed':>5} {'frames':>6}  {side}  {side}  {'ATE orb/o3':>10}"
+    print(header)
+    print("-" * len(header))
+    for profile, speed, orb, o3 in rows:
+        print(f"{profile:<13} {speed:>4}x {orb.frames:>6}  {_cell(orb)}  {_cell(o3)}  "
+              f"{_ratio(orb, o3):>9.2f}x")
+
+
+def _headline(rows: list[tuple[str, int, object, object]], speeds: list[int]) -> str:
+    orb_p50 = float(np.median([orb.ms_p50 for _, _, orb, _ in rows]))
+    lost = sum(orb.frames_lost for _, _, orb, _ in rows)
+    line = f"slam orb p50 {orb_p50:.1f} ms/frame 1 thread (goal <= {GOAL_MS_P50:.0f})"
+    o3s = [o3 for _, _, _, o3 in rows if o3 is not None]
+    if o3s:
+        worst = " | ".join(f"{s}x {max(_ratio(orb, o3) for _, sp, orb, o3 in rows if sp == s):.2f}"
+                           for s in speeds)
+        line += f" | ATE orb/orbslam3 worst {worst} (goal <= {GOAL_ATE_RATIO})"
+    else:
+        worst_cm = max(orb.ate_rmse_m for _, _, orb, _ in rows) * 100
+        line += f" | worst ATE {worst_cm:.2f} cm (no orbslam3 to compare)"
+    line += f" | lost {lost} (goal 0)"
+    if o3s:
+        line += (f" | orbslam3 p50 {float(np.median([r.ms_p50 for r in o3s])):.1f} ms, "
+                 f"lost {sum(r.frames_lost for r in o3s)}")
+    return line
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--profiles", default=",".join(PROFILES))
+    parser.add_argument("--speeds", default=",".join(str(s) for s in SPEEDS),
+                        help="motion per frame as multiples of the robot's: keep every Nth frame")
     parser.add_argument("--width", type=int, default=640)
     args = parser.parse_args()
     profiles = [p for p in args.profiles.split(",") if p]
+    speeds = [int(s) for s in args.speeds.split(",") if s]
+    if not speeds or min(speeds) < 1:
+        parser.error("--speeds takes positive integers, e.g. 1,2,3")
     intrinsics = D455_640x480 if args.width == 640 else D455_640x480.scaled(args.width, args.width * 3 // 4)
 
     backends: list[tuple[str, dict]] = [("orb", {})]
@@ -84,46 +162,22 @@ def main() -> int:
     else:
         print("pyorbslam3 not installed: ORB-SLAM3 column skipped (pip install 'sk8o[orbslam3]')")
 
-    rows = []
-    times_ms: dict[str, list[float]] = {name: [] for name, _ in backends}
+    rows: list[tuple[str, int, object, object]] = []
     for profile in profiles:
-        frames = sim_frames("lab", profile, width=args.width)
-        for name, config in backends:
-            threads = cv2.getNumThreads()
-            if name == "orb":
-                cv2.setNumThreads(1)
-            try:
-                with _quiet_native_stdout(name == "orbslam3"):
-                    report = evaluate(frames, intrinsics, name, config)
-            finally:
-                cv2.setNumThreads(threads)
-            rows.append((profile, report))
-            times_ms[name].append(report.ms_p50)
+        frames = _render(profile, intrinsics)
+        for speed in speeds:
+            subsampled = frames[::speed]
+            reports = {}
+            for name, config in backends:
+                if name == "orbslam3":
+                    config = {**config, "fps": RATE_HZ / speed}
+                reports[name] = _track(subsampled, intrinsics, name, config)
+            rows.append((profile, speed, reports["orb"], reports.get("orbslam3")))
         del frames
 
-    header = f"{'sequence':<13} {'backend':<9} {'frames':>6} {'lost':>5} {'reloc':>5} {'loops':>5} " \
-             f"{'ATE cm':>7} {'RPE mm':>7} {'p50 ms':>7} {'p95 ms':>7}"
-    print(header)
-    print("-" * len(header))
-    for profile, r in rows:
-        print(f"{profile:<13} {r.backend:<9} {r.frames:>6} {r.frames_lost:>5} {r.relocalisations:>5} "
-              f"{r.loop_closures:>5} {r.ate_rmse_m * 100:>7.2f} {r.rpe_trans_m * 1000:>7.2f} "
-              f"{r.ms_p50:>7.1f} {r.ms_p95:>7.1f}")
-
-    orb = [r for _, r in rows if r.backend == "orb"]
-    orb_p50 = float(np.median(times_ms["orb"]))
-    worst_ate = max(r.ate_rmse_m for r in orb)
-    lost = sum(r.frames_lost for r in orb)
-    headline = (f"slam orb p50 {orb_p50:.1f} ms/frame 1 thread (goal <= {GOAL_MS_P50:.0f}) | "
-                f"worst ATE {worst_ate * 100:.2f} cm (goal < {GOAL_ATE_M * 100:.0f}) | lost {lost} frames (goal 0)")
-    if "orbslam3" in times_ms:
-        o3 = {p: r for p, r in rows if r.backend == "orbslam3"}
-        ratios = [r.ate_rmse_m / o3[p].ate_rmse_m for p, r in rows if r.backend == "orb" and o3[p].ate_rmse_m > 0]
-        headline += (f" | ATE orb/orbslam3 worst {max(ratios):.2f}x (goal <= {GOAL_ATE_RATIO}) | "
-                     f"orbslam3 p50 {float(np.median(times_ms['orbslam3'])):.1f} ms, "
-                     f"lost {sum(r.frames_lost for r in o3.values())}")
     tmp.cleanup()
-    print(headline)
+    _print_table(rows)
+    print(_headline(rows, speeds))
     return 0
 
 

@@ -75,6 +75,15 @@ spin_30dps = DriveProfile(
 
 PROFILES: dict[str, DriveProfile] = {p.name: p for p in (straight_5m, l_4m_3m, circle_2m, spin_30dps)}
 
+# Faster than the thesis' 30 deg/s (the motors allow it, RobotParams.max_yaw_rate_rps): a stress
+# drive for SLAM benchmarks, kept out of PROFILES, which hold the drives within the thesis' limits.
+SPIN_45_RPS = math.radians(45.0)
+spin_45dps = DriveProfile(
+    "spin_45dps", np.array([[0.0, 0.0]]),
+    ((2.0 * math.pi / SPIN_45_RPS, 0.0, SPIN_45_RPS), (SETTLE_S, 0.0, 0.0)))
+
+STRESS_PROFILES: dict[str, DriveProfile] = {p.name: p for p in (spin_45dps,)}
+
 
 # Where each drive fits: a world and a start pose (world frame, yaw in rad) whose whole reference
 # path keeps clear of obstacles (checked by the tests with path_clearance_m).

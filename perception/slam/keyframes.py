@@ -22,6 +22,7 @@ class Keyframe:
     uv_px: np.ndarray  # (M, 2) keypoints that have depth
     descriptors: np.ndarray  # (M, 32)
     points_kf_m: np.ndarray  # (M, 3) in the keyframe's camera frame
+    _cache: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
 
     @classmethod
     def from_features(cls, index: int, stamp_s: float, T_map_kf: np.ndarray,
@@ -31,7 +32,14 @@ class Keyframe:
                    features.descriptors[keep], features.points_camera_m[keep])
 
     def points_map_m(self) -> np.ndarray:
-        return self.points_kf_m @ self.T_map_kf[:3, :3].T + self.T_map_kf[:3, 3]
+        """The points in the map frame, recomputed only after the keyframe has moved (a loop).
+
+        Tracking reads them twice a frame for each keyframe of the local map.
+        """
+        if self._cache is None or not np.array_equal(self._cache[0], self.T_map_kf):
+            points = self.points_kf_m @ self.T_map_kf[:3, :3].T + self.T_map_kf[:3, 3]
+            self._cache = (self.T_map_kf.copy(), points)
+        return self._cache[1]
 
 
 @dataclass
