@@ -57,19 +57,23 @@ def _build_vocabulary(path: Path, width: int) -> float:
 
 @contextlib.contextmanager
 def _quiet_native_stdout(enabled: bool):
-    """ORB-SLAM3 prints its progress from C++; keep it out of the table."""
+    """ORB-SLAM3 prints its progress and settings warnings from C++ (stdout and stderr); keep them
+    out of the table. A Python exception still reaches the terminal: it is printed after this exits."""
     if not enabled:
         yield
         return
     sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    saved = {fd: os.dup(fd) for fd in (1, 2)}
     devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, 1)
+    for fd in saved:
+        os.dup2(devnull, fd)
     try:
         yield
     finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+        for fd, copy in saved.items():
+            os.dup2(copy, fd)
+            os.close(copy)
         os.close(devnull)
 
 
