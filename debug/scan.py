@@ -214,7 +214,7 @@ class _Walker:
         """
         entries: list[tuple[int, int, TopicCount]] = []
         channels = self.channels
-        for op, a, b in _records(buf, at, len(buf)):
+        for op, a, _ in _records(buf, at, len(buf)):
             if op != OP_MESSAGE_INDEX:
                 break
             (channel_id,) = _U16.unpack_from(buf, a)
@@ -230,7 +230,7 @@ class _Walker:
         entries.sort(key=lambda e: e[0])
         ends = [e[0] for e in entries[1:]] + [size]
         record_overhead = _HEAD.size + _MSG.size
-        for (offset, log_ns, counted), end in zip(entries, ends):
+        for (offset, log_ns, counted), end in zip(entries, ends, strict=True):
             self._count(counted, log_ns, end - offset - record_overhead)
         return True
 

@@ -73,7 +73,7 @@ class OrbExtractor:
             return FrameFeatures(np.zeros((0, 2), np.float32), np.zeros((0, 32), np.uint8),
                                  np.zeros((0, 3)), np.zeros(0, bool), np.zeros(0, np.int32),
                                  np.zeros((0, 2)))
-        uv = cv2.KeyPoint_convert(keypoints).reshape(-1, 2).astype(np.float32, copy=False)
+        uv = np.asarray(cv2.KeyPoint.convert(keypoints), dtype=np.float32).reshape(-1, 2)
         octave = np.fromiter((kp.octave for kp in keypoints), dtype=np.int32, count=len(keypoints))
         z = sample_depth_m(depth_m, uv)
         has_depth = np.isfinite(z) & (z >= self.params.min_depth_m) & (z <= self.params.max_depth_m)

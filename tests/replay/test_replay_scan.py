@@ -64,9 +64,9 @@ def _frames_closing_chunks(path, frames=12, frame_bytes=300_000):
     import random
 
     from mcap.writer import CompressionType, Writer
+    from mcap_protobuf.schema import build_file_descriptor_set
 
     from bus_schemas.registry import TOPICS
-    from mcap_protobuf.schema import build_file_descriptor_set
 
     rng = random.Random(7)
     with open(path, "wb") as f:
