@@ -28,7 +28,7 @@ import cv2
 import numpy as np
 
 from common.camera import D455_640x480, Intrinsics
-from sk8o.commands.slam_eval import Frame, evaluate, sim_frames, start_pose
+from sk8o.commands.slam_eval import Frame, evaluate, sim_frames
 
 PROFILES = ("straight_5m", "l_4m_3m", "circle_2m", "spin_30dps", "spin_45dps")
 SPEEDS = (1, 2, 3)
@@ -75,18 +75,6 @@ def _quiet_native_stdout(enabled: bool):
             os.dup2(copy, fd)
             os.close(copy)
         os.close(devnull)
-
-
-def _render(profile: str, intrinsics: Intrinsics) -> list[Frame]:
-    """A lab drive's frames; the stress spins (not slam-eval drives) start where spin_30dps does."""
-    from sim.profiles import STRESS_PROFILES, generate_sequence
-    from sim.world import load_world
-
-    if profile not in STRESS_PROFILES:
-        return sim_frames("lab", profile, width=intrinsics.width)
-    drive = generate_sequence(load_world("lab"), STRESS_PROFILES[profile], intrinsics,
-                              start_pose=start_pose("lab", "spin_30dps"))
-    return [(f.colour, f.depth_m, f.stamp_ns * 1e-9, T) for f, T in drive]
 
 
 def _track(frames: list[Frame], intrinsics: Intrinsics, name: str, config: dict):
@@ -168,7 +156,7 @@ def main() -> int:
 
     rows: list[tuple[str, int, object, object]] = []
     for profile in profiles:
-        frames = _render(profile, intrinsics)
+        frames = sim_frames("lab", profile, width=intrinsics.width)
         for speed in speeds:
             subsampled = frames[::speed]
             reports = {}

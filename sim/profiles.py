@@ -83,6 +83,8 @@ spin_45dps = DriveProfile(
     ((2.0 * math.pi / SPIN_45_RPS, 0.0, SPIN_45_RPS), (SETTLE_S, 0.0, 0.0)))
 
 STRESS_PROFILES: dict[str, DriveProfile] = {p.name: p for p in (spin_45dps,)}
+DRIVES: dict[str, DriveProfile] = {**PROFILES, **STRESS_PROFILES}
+"""Every drive a SLAM sequence can be rendered from: the thesis' profiles and the stress drives."""
 
 
 # Where each drive fits: a world and a start pose (world frame, yaw in rad) whose whole reference
@@ -123,10 +125,10 @@ def get_profile(profile: str | DriveProfile) -> DriveProfile:
     if isinstance(profile, DriveProfile):
         return profile
     try:
-        return PROFILES[profile]
+        return DRIVES[profile]
     except KeyError:
         raise KeyError(f"unknown drive profile '{profile}', expected one of "
-                       f"{', '.join(PROFILES)}") from None
+                       f"{', '.join(DRIVES)}") from None
 
 
 def generate_sequence(world: World, profile: str | DriveProfile,

@@ -35,6 +35,7 @@ START_POSES: dict[str, dict[str, tuple[float, float, float]]] = {
         "l_4m_3m": (1.5, 1.6, 0.0),
         "circle_2m": (3.6, 1.0, 0.0),
         "spin_30dps": (2.0, 3.0, 0.0),
+        "spin_45dps": (2.0, 3.0, 0.0),  # the stress spin turns on the spot where spin_30dps does
     },
 }
 
@@ -57,11 +58,11 @@ def sim_frames(world_name: str, profile: str, width: int = 640, seed: int = 0,
     ``progress(k, n)`` is called after frame k of n is rendered.
     """
     from common.camera import D455_640x480
-    from sim.profiles import PROFILES, generate_sequence
+    from sim.profiles import DRIVES, generate_sequence
     from sim.world import load_world
 
-    if profile not in PROFILES:
-        raise SequenceError(f"unknown drive profile {profile!r}; choose one of {sorted(PROFILES)}")
+    if profile not in DRIVES:
+        raise SequenceError(f"unknown drive profile {profile!r}; choose one of {sorted(DRIVES)}")
     intrinsics = D455_640x480 if width == 640 else D455_640x480.scaled(width, width * 3 // 4)
     world = load_world(world_name)
     total = sim_frame_count(profile, max_frames)
@@ -82,9 +83,9 @@ def sim_frames(world_name: str, profile: str, width: int = 640, seed: int = 0,
 
 def sim_frame_count(profile: str, max_frames: int | None = None, rate_hz: float = 15.0) -> int:
     """How many frames ``generate_sequence`` yields for a profile (its whole drive at ``rate_hz``)."""
-    from sim.profiles import PROFILES
+    from sim.profiles import DRIVES
 
-    n = int(math.floor(PROFILES[profile].duration_s * rate_hz)) + 1
+    n = int(math.floor(DRIVES[profile].duration_s * rate_hz)) + 1
     return n if max_frames is None else min(n, max_frames)
 
 
@@ -220,7 +221,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                        description=__doc__.split("\n\n")[0] + " " + __doc__.split("\n\n")[1],
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("sequence", help="WORLD:PROFILE (profiles: straight_5m, l_4m_3m, circle_2m, "
-                   "spin_30dps) or a .mcap recording with camera/rgbd and sim/truth")
+                   "spin_30dps, and spin_45dps beyond the thesis' turn rate) or a .mcap recording with "
+                   "camera/rgbd and sim/truth")
     p.add_argument("--backend", default="orb", choices=["orb", "orbslam3"], help="tracker (default orb)")
     p.add_argument("--config", default=None, help="YAML mapping of backend settings")
     p.add_argument("--vocabulary", default=None, help="ORB vocabulary for the orbslam3 backend")

@@ -130,3 +130,13 @@ def test_too_few_tracked_poses_read_as_not_available_and_json_null(tmp_path):
     assert "nan" not in text and text.count("n/a (too few tracked poses)") == 2
     figures = json.loads(json.dumps(report_dict(report, "x", tmp_path / "e.tum", tmp_path / "t.tum")))
     assert figures["ate_rmse_m"] is None and figures["rpe_trans_m"] is None
+
+
+def test_the_stress_spin_is_a_sequence_too_and_an_unknown_drive_lists_it(tmp_path, capsys):
+    """The 45 deg/s spin (beyond the thesis' turn rate) renders where spin_30dps does."""
+    code, out, err = _slam_eval(["lab:spin_45dps", *SMALL, "--json", "-o", str(tmp_path)], capsys)
+    assert code == 0, err
+    report = json.loads(out)
+    assert report["frames"] == 8 and math.isfinite(report["ate_rmse_m"])
+    code, _, err = _slam_eval(["lab:spin_60dps", *SMALL], capsys)
+    assert code == 2 and "spin_45dps" in _one_line(err)
