@@ -2,7 +2,8 @@
 
 Goals (issue 3): at most 25 ms per 640x480 frame on one core, so the simulator keeps 15 Hz with
 room for SLAM; the lockstep simulator (dynamics + collisions + render at 15 Hz) at least 5x
-faster than real time at 320x240. OpenCV is held to one thread so the figures are per core.
+faster than real time at 320x240. OpenCV is held to one thread and the renderer computes depth on
+the calling thread (``threads=1``), so the figures are per core.
 
 Run: python3 benchmarks/render.py [--frames N]
 """
@@ -41,7 +42,7 @@ def drive_poses(world, n: int) -> list[tuple[np.ndarray, float]]:
 
 def time_renders(world_name: str, frames: int) -> dict:
     world = load_world(world_name)
-    renderer = Renderer(world, D455_640x480, seed=0)
+    renderer = Renderer(world, D455_640x480, seed=0, threads=1)
     poses = drive_poses(world, frames)
     renderer.render(poses[0][0])  # first call builds nothing new, but warms caches
     times, valid, features = [], [], []

@@ -5,7 +5,10 @@ every frame, every 2nd and every 3rd (``--speeds``), since a faster robot or a d
 to the tracker like a bigger step between images. ``spin_45dps`` (beyond the thesis' 30 deg/s)
 is part of the default set for the same reason.
 
-The default backend runs with OpenCV limited to one thread (the issue's "one core" goal).
+The default backend extracts ORB features two pyramid levels at a time (perception/slam/orb_levels.py,
+bit-identical to OpenCV's single call) with OpenCV's own threads off. At 1x it is also run with one
+extraction thread, side by side, as the baseline: the trajectory must be the same, only the time
+changes.
 ORB-SLAM3 (optional, GPL-3) runs when pyorbslam3 is installed, with a vocabulary built here from
 a separate simulated drive (seed 1), since sk8o never downloads one; its own mapping and loop
 threads keep running in the background, so its ms/frame is the tracking call only. It is told
@@ -88,6 +91,15 @@ def _track(frames: list[Frame], intrinsics: Intrinsics, name: str, config: dict)
         cv2.setNumThreads(threads)
 
 
+def _single_thread_baseline(frames: list[Frame], intrinsics: Intrinsics, two_threads) -> object:
+    """The same drive with one extraction thread: its p50 is the baseline, its trajectory must match."""
+    one = _track(frames, intrinsics, "orb", {"orb": {"threads": 1}})
+    if one.ate_rmse_m != two_threads.ate_rmse_m or one.frames_lost != two_threads.frames_lost:
+        raise SystemExit(f"one and two extraction threads tracked differently: ATE {one.ate_rmse_m} "
+                         f"vs {two_threads.ate_rmse_m} m, lost {one.frames_lost} vs {two_threads.frames_lost}")
+    return one
+
+
 def _cell(report) -> str:
     if report is None:
         return f"{'-':>5} {'-':>7} {'-':>7} {'-':>7}"
@@ -112,10 +124,14 @@ def _print_table(rows: list[tuple[str, int, object, object]]) -> None:
               f"{_ratio(orb, o3):>9.2f}x")
 
 
-def _headline(rows: list[tuple[str, int, object, object]], speeds: list[int]) -> str:
+def _headline(rows: list[tuple[str, int, object, object]], speeds: list[int], baselines: list) -> str:
     orb_p50 = float(np.median([orb.ms_p50 for _, _, orb, _ in rows]))
     lost = sum(orb.frames_lost for _, _, orb, _ in rows)
-    line = f"slam orb p50 {orb_p50:.1f} ms/frame 1 thread (goal <= {GOAL_MS_P50:.0f})"
+    line = f"slam orb p50 {orb_p50:.1f} ms/frame 2 threads (goal <= {GOAL_MS_P50:.0f})"
+    if baselines:
+        at_1x = float(np.median([orb.ms_p50 for _, speed, orb, _ in rows if speed == 1]))
+        line += (f" | at 1x {at_1x:.1f} ms vs 1 thread {float(np.median([b.ms_p50 for b in baselines])):.1f} ms, "
+                 "same trajectories")
     o3s = [o3 for _, _, _, o3 in rows if o3 is not None]
     if o3s:
         worst = " | ".join(f"{s}x {max(_ratio(orb, o3) for _, sp, orb, o3 in rows if sp == s):.2f}"
@@ -155,6 +171,7 @@ def main() -> int:
         print("pyorbslam3 not installed: ORB-SLAM3 column skipped (pip install 'sk8o[orbslam3]')")
 
     rows: list[tuple[str, int, object, object]] = []
+    baselines = []
     for profile in profiles:
         frames = sim_frames("lab", profile, width=intrinsics.width)
         for speed in speeds:
@@ -165,11 +182,15 @@ def main() -> int:
                     config = {**config, "fps": RATE_HZ / speed}
                 reports[name] = _track(subsampled, intrinsics, name, config)
             rows.append((profile, speed, reports["orb"], reports.get("orbslam3")))
+            if speed == 1:
+                baselines.append(_single_thread_baseline(subsampled, intrinsics, reports["orb"]))
+                print(f"{profile}: orb p50 {reports['orb'].ms_p50:.1f} ms with 2 extraction threads, "
+                      f"{baselines[-1].ms_p50:.1f} ms with 1", flush=True)
         del frames
 
     tmp.cleanup()
     _print_table(rows)
-    print(_headline(rows, speeds))
+    print(_headline(rows, speeds, baselines))
     return 0
 
 

@@ -1,15 +1,18 @@
 """The perception behaviour as plain method calls: frames + map-frame poses -> floor, grid, status.
 
-``PerceptionCore`` has no bus, no threads and no clock reads: it is what the tests drive, and what
-both the perception node (``perception/node.py``, the bus adapter) and the lockstep pipeline
-(``perception/pipeline.py``) wrap. ``apply_control`` is the one switch for ``perception/control``:
-PAUSE_MAPPING / RESUME_MAPPING (with a reason), INIT_FLOOR (re-estimate the floor from the next
-frames), RESET_MAP, CLEAR_REGION (forget a disc of cells).
+``PerceptionCore`` has no bus and no clock reads: it is what the tests drive, and what both the
+perception node (``perception/node.py``, the bus adapter) and the lockstep pipeline
+(``perception/pipeline.py``) wrap. With ``integrate_beside=True`` (the lockstep simulator) a frame's
+integration runs on a worker thread while the caller goes on, and anything that reads or changes the
+map waits for it first, so the grid is exactly what a serial run builds. ``apply_control`` is the one
+switch for ``perception/control``: PAUSE_MAPPING / RESUME_MAPPING (with a reason), INIT_FLOOR
+(re-estimate the floor from the next frames), RESET_MAP, CLEAR_REGION (forget a disc of cells).
 """
 
 from __future__ import annotations
 
 import math
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -58,9 +61,11 @@ MAX_CLEAR_RADIUS_M = 5.0  # clear_local_map forgets the robot's surroundings, ne
 class PerceptionCore:
     """Floor initialisation, mapping control and integration, driven by plain calls."""
 
-    def __init__(self, config: PerceptionConfig | None = None) -> None:
+    def __init__(self, config: PerceptionConfig | None = None, integrate_beside: bool = False) -> None:
         self.config = config or PerceptionConfig()
-        self.mapper = Mapper(self.config.mapper)
+        self._mapper = Mapper(self.config.mapper)
+        self._worker = ThreadPoolExecutor(1, thread_name_prefix="mapping") if integrate_beside else None
+        self._pending: Future | None = None
         self.counters = PerceptionCounters()
         self.mapping_enabled = True
         self.pause_reason = ""
@@ -68,6 +73,17 @@ class PerceptionCore:
         self.floor_error = ""
         self.floor_changed = False
         self._averager: FloorAverager | None = None
+
+    @property
+    def mapper(self) -> Mapper:
+        """The mapper, once the integration in flight (if any) has finished."""
+        self._settle()
+        return self._mapper
+
+    def _settle(self) -> None:
+        pending, self._pending = self._pending, None
+        if pending is not None:
+            pending.result()  # an integration's exception surfaces here, in the caller's thread
 
     # --- control ---------------------------------------------------------------------------------
     def pause(self, reason: str) -> None:
@@ -83,7 +99,8 @@ class PerceptionCore:
         self._averager = None
 
     def reset_map(self) -> None:
-        self.mapper = Mapper(self.config.mapper, floor=self.floor)
+        self._settle()
+        self._mapper = Mapper(self.config.mapper, floor=self.floor)
 
     def clear_region(self, x_m: float, y_m: float, radius_m: float) -> int:
         """Forget the cells within ``radius_m`` of a map point; returns how many were known."""
@@ -120,7 +137,11 @@ class PerceptionCore:
         if (self.counters.frames - 1) % self.config.integrate_every != 0:
             self.counters.skipped_stride += 1
             return "stride"
-        self.mapper.integrate(frame, T_map_camera)
+        mapper = self.mapper  # the previous frame's integration first: frames go in in order
+        if self._worker is not None:
+            self._pending = self._worker.submit(mapper.integrate, frame, np.array(T_map_camera, dtype=float))
+        else:
+            mapper.integrate(frame, T_map_camera)
         self.counters.integrated += 1
         return "integrated"
 

@@ -32,11 +32,14 @@ class FrameOutputs:
 
 class PerceptionPipeline:
     def __init__(self, pose_source: str = "slam", config: PerceptionConfig | None = None,
-                 slam_backend: str = "orb", slam_config: dict | None = None) -> None:
+                 slam_backend: str = "orb", slam_config: dict | None = None,
+                 integrate_beside: bool = False) -> None:
+        """``integrate_beside``: map each frame on a worker thread while the caller goes on
+        (``PerceptionCore``); the grid is the same either way."""
         if pose_source not in POSE_SOURCES:
             raise ValueError(f"pose source must be one of {POSE_SOURCES}, got {pose_source!r}")
         self.pose_source = pose_source
-        self.core = PerceptionCore(config)
+        self.core = PerceptionCore(config, integrate_beside=integrate_beside)
         self.slam = SlamCore(slam_backend, slam_config) if pose_source == "slam" else None
         self.truth_rates = RateEstimator()
         self.anchor = FloorAnchor() if pose_source == "slam" else None

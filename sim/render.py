@@ -19,6 +19,7 @@ pinhole (the stream is taken as already rectified; the intrinsics' distortion is
 from __future__ import annotations
 
 import math
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import cv2
@@ -84,8 +85,10 @@ class Renderer:
     _origin: np.ndarray  # where each face's texture is anchored (world frame)
 
     def __init__(self, world: World, intrinsics: Intrinsics = D455_640x480, seed: int = 0,
-                 noise: NoiseModel | None = None, t_s: float = 0.0) -> None:
-        """``t_s``: the sim time at which the world's actors are drawn (see :meth:`set_world`)."""
+                 noise: NoiseModel | None = None, t_s: float = 0.0, threads: int = 2) -> None:
+        """``t_s``: the sim time at which the world's actors are drawn (see :meth:`set_world`);
+        ``threads`` 2 computes the depth image beside the colour one (the same frame either way)."""
+        self._pool = ThreadPoolExecutor(1, thread_name_prefix="render-depth") if threads > 1 else None
         self.intrinsics = intrinsics
         self.seed = int(seed)
         self.noise = noise or NoiseModel()
@@ -226,11 +229,13 @@ class Renderer:
         o = T[:3, 3]
         self._raycast(R, o)
         ids = self._id.astype(np.intp)  # sentinel, not -1, so every take is a plain index
-        colour = self._shade_and_texture(o, ids)
         rng = np.random.default_rng([self.seed, int(stamp_ns) & 0xFFFFFFFFFFFFFFFF])
         offsets = rng.integers(0, self._h * self._w, 4)
-        depth_mm = self._depth(ids, offsets, abs(angular_rate_rps))
+        # Depth and colour only read the ray-cast buffers: depth runs on the second core meanwhile.
+        depth = self._pool.submit(self._depth, ids, offsets, abs(angular_rate_rps)) if self._pool else None
+        colour = self._shade_and_texture(o, ids)
         colour = self._colour_effects(colour, offsets[3], angular_rate_rps, angular_velocity_camera_rps)
+        depth_mm = depth.result() if depth is not None else self._depth(ids, offsets, abs(angular_rate_rps))
         return RgbdFrame(colour=colour, depth_mm=depth_mm, intrinsics=self.intrinsics,
                          stamp_ns=int(stamp_ns), meta={"source": "sim", "world": self.world.name})
 

@@ -214,8 +214,11 @@ class ScenarioRunner:
             self.nodes["executive"].subscribe("executive/command", self._on_command)
 
     def _new_pipeline(self) -> PerceptionPipeline:
+        # Mapping runs beside the executive and the next render: nothing reads the grid before the
+        # next map/grid message, which waits for it.
         return PerceptionPipeline(self.cfg.pose_source, PerceptionConfig(
-            integrate_every=self.cfg.integrate_every, publish_period_s=self.cfg.grid_period_s))
+            integrate_every=self.cfg.integrate_every, publish_period_s=self.cfg.grid_period_s),
+            integrate_beside=True)
 
     def _restart(self, node: str) -> None:
         """A node comes back as a new process would: everything it knew is gone."""

@@ -14,6 +14,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from common.camera import Intrinsics
+from perception.slam.orb_levels import LevelwiseOrb
 
 # Bits set in every byte value: Hamming distance of packed descriptors by table look-up.
 _POPCOUNT_U8 = np.array([bin(v).count("1") for v in range(256)], dtype=np.uint8)
@@ -27,6 +28,9 @@ class OrbParams:
     scale_factor: float = 1.2
     n_levels: int = 8
     fast_threshold: int = 20
+    # Pyramid levels extracted at once (perception/slam/orb_levels.py); the features are the same for
+    # any count, only the time changes.
+    threads: int = 2
     min_depth_m: float = 0.3
     max_depth_m: float = 8.0
 
@@ -61,20 +65,18 @@ class OrbExtractor:
     def __init__(self, intrinsics: Intrinsics, params: OrbParams = OrbParams()) -> None:
         self.intrinsics = intrinsics
         self.params = params
-        self._orb = cv2.ORB.create(nfeatures=params.n_features, scaleFactor=params.scale_factor,
-                                   nlevels=params.n_levels, fastThreshold=params.fast_threshold)
+        self._orb = LevelwiseOrb(params.n_features, params.scale_factor, params.n_levels, params.fast_threshold,
+                                 threads=params.threads)
         self._K = intrinsics.K
         self._dist = np.asarray(intrinsics.distortion, dtype=np.float64)
         self._distorted = bool(np.any(self._dist != 0.0))
 
     def extract(self, grey: np.ndarray, depth_m: np.ndarray) -> FrameFeatures:
-        keypoints, descriptors = self._orb.detectAndCompute(grey, None)
-        if descriptors is None or len(keypoints) == 0:
+        uv, octave, descriptors = self._orb.detect_and_compute(grey)
+        if uv.shape[0] == 0:
             return FrameFeatures(np.zeros((0, 2), np.float32), np.zeros((0, 32), np.uint8),
                                  np.zeros((0, 3)), np.zeros(0, bool), np.zeros(0, np.int32),
                                  np.zeros((0, 2)))
-        uv = np.asarray(cv2.KeyPoint.convert(keypoints), dtype=np.float32).reshape(-1, 2)
-        octave = np.fromiter((kp.octave for kp in keypoints), dtype=np.int32, count=len(keypoints))
         z = sample_depth_m(depth_m, uv)
         has_depth = np.isfinite(z) & (z >= self.params.min_depth_m) & (z <= self.params.max_depth_m)
         xy = self.normalised(uv)
