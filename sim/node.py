@@ -111,12 +111,13 @@ class SimCore:
     """
 
     def __init__(self, world: World, params: RobotParams | None = None,
-                 intrinsics: Intrinsics = D455_640x480, seed: int = 0, start_ns: int = 0) -> None:
+                 intrinsics: Intrinsics = D455_640x480, seed: int = 0, start_ns: int = 0,
+                 render_threads: int = 2) -> None:
         self.world = world
         self.initial_world = world
         self.params = params or RobotParams()
         self.intrinsics = intrinsics
-        self.renderer = Renderer(world, intrinsics, seed=seed, t_s=0.0)
+        self.renderer = Renderer(world, intrinsics, seed=seed, t_s=0.0, threads=render_threads)
         self.dynamics = Sk8oDynamics(self.params, world.start_pose, seed=seed)
         self.T_map_world = invert_transform(world.T_world_map())
         self.start_ns = int(start_ns)

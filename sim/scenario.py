@@ -98,6 +98,9 @@ class ScenarioConfig:
     grid_period_s: float = 1.5
     bus: BusConfig | None = None
     publish: bool = True  # also put every message on the Zenoh bus
+    # Cores the lockstep chain may use: 2 extracts ORB levels, renders depth and maps beside the
+    # serial chain; 1 runs everything on one thread. The run is the same either way.
+    threads: int = 2
     # Called after each simulator step, before perception sees the frame: scenario events
     # (scenarios/events.py) change the world and inject faults (runner.faults) from here.
     step_hooks: tuple[Callable[["ScenarioRunner", Truth], None], ...] = ()
@@ -179,7 +182,8 @@ class ScenarioRunner:
         intr = D455_640x480 if (config.width, config.height) == (640, 480) else \
             D455_640x480.scaled(config.width, config.height)
         self.clock = SimClock(0)
-        self.sim = SimCore(self.world, intrinsics=intr, seed=config.seed, start_ns=0)
+        self.sim = SimCore(self.world, intrinsics=intr, seed=config.seed, start_ns=0,
+                           render_threads=config.threads)
         self.pipeline = self._new_pipeline()
         self.executive = Executive(self.mission, control_period_s=PERIOD_S)
         self.collector = InputCollector()
@@ -218,7 +222,7 @@ class ScenarioRunner:
         # next map/grid message, which waits for it.
         return PerceptionPipeline(self.cfg.pose_source, PerceptionConfig(
             integrate_every=self.cfg.integrate_every, publish_period_s=self.cfg.grid_period_s),
-            integrate_beside=True)
+            slam_config={"orb": {"threads": self.cfg.threads}}, integrate_beside=self.cfg.threads > 1)
 
     def _restart(self, node: str) -> None:
         """A node comes back as a new process would: everything it knew is gone."""

@@ -75,6 +75,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "the robot first comes within R m of the map point (X, Y) (repeatable)")
     p.add_argument("--max-time", type=positive_seconds, default=300.0, metavar="S",
                    help="sim time limit (default 300 s; with --processes: wall time from launch, start-up included)")
+    p.add_argument("--threads", type=int, choices=[1, 2], default=2,
+                   help="lockstep: 2 (default) extracts ORB levels, renders depth and maps on a second core beside "
+                   "the serial render -> SLAM -> executive chain; 1 keeps everything on one thread. The run is "
+                   "the same either way, only its speed changes")
     p.add_argument("--processes", action="store_true",
                    help="the robot's own topology: every node in its own process (camera/simulator, SLAM, "
                    "perception, executive, arbiter, LCM bridge, recorder) meeting at a Zenoh router on a free "
@@ -138,7 +142,7 @@ def run(args: argparse.Namespace) -> int:
                          pose_source=args.pose_source, record=str(record) if record else None,
                          record_camera_every=args.record_camera_every if record else 0,
                          foxglove=not args.raw_only, max_sim_s=args.max_time, realtime=args.realtime,
-                         covers=tuple(args.cover_camera),
+                         covers=tuple(args.cover_camera), threads=args.threads,
                          bus=bus_config_from_args(args))
     line = StatusLine()
     try:
