@@ -31,6 +31,7 @@ from common.camera import D455_640x480, RgbdFrame, frame_to_msg
 from common.clock import nanoseconds
 from common.foxglove_channels import FoxgloveChannels
 from common.recording import McapRecordingWriter
+from common.recording_thread import BackgroundWriter
 from executive.inputs import InputCollector
 from executive.mission import load_mission
 from executive.mission.worlds import mission_world
@@ -197,15 +198,17 @@ class ScenarioRunner:
         self.bus = Bus(config.bus or BusConfig())
         self.nodes = {name: Node(name, self.bus, self.clock)
                       for name in ("sim", "perception", "executive", "arbiter")}
-        self.writer = None
+        self.writer: McapRecordingWriter | BackgroundWriter | None = None
         if config.record:
-            self.writer = McapRecordingWriter(config.record, foxglove=FoxgloveChannels() if config.foxglove else None,
-                                              metadata={
+            writer = McapRecordingWriter(config.record, foxglove=FoxgloveChannels() if config.foxglove else None,
+                                         metadata={
                 "mission": str(Path(config.mission).resolve()), "overrides": json.dumps(list(config.overrides)),
                 "control_period_s": repr(PERIOD_S),
                 "world": self.world.name, "seed": str(config.seed), "pose_source": config.pose_source,
                 "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot,
                 "planner_searches": planner_searches()})
+            # With a second core the recording's compression and writes leave the serial chain.
+            self.writer = BackgroundWriter(writer) if config.threads > 1 else writer
         for node in self.nodes.values():
             node.send_to_bus = config.publish
             if self.writer is not None:
@@ -465,6 +468,8 @@ class ScenarioRunner:
             self._publish("executive", "executive/status", final, self.clock.now_ns())
         for node in self.nodes.values():  # the final counters, whenever the run ended
             node.publish_diagnostics()
+        if isinstance(self.writer, BackgroundWriter):  # the run's time includes writing its recording
+            self.writer.drain()
         wall = time.perf_counter() - wall0
         return self._summary(wall, lost_s, paused_s, min_clearance, violations + self.auditor.violations)
 
