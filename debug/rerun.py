@@ -21,7 +21,7 @@ from common.received import Received
 from common.recording import RecordedMessage, RecordingError
 from common.treewalk import walk_snapshot
 from debug.scan import scan
-from executive.inputs import INPUT_TOPICS, InputCollector
+from executive.inputs import EVENT_TOPICS, INPUT_TOPICS, InputCollector
 from executive.mission import load_mission
 from executive.runtime import Executive
 from skills.planning import kernels
@@ -236,11 +236,16 @@ def _rerun(path: str | Path, rec, meta: dict[str, str], mission_file: str, sets:
     # Status changes are collected from the first divergent tick on: until then the rerun made the
     # recorded decisions, so both sides' changes are the recorded ones (read from the earlier trees).
     recorded_changes, rerun_changes = _Transitions(), None
+    # What the collector already holds per latest-value topic: offering the same message again changes
+    # nothing, and most inputs (grid, tracking, floor) stay the same for many ticks.
+    held: dict[str, tuple[str, int, int]] = {}
     for i, r in enumerate(trees):
         recorded = r.decode()
         t_s = rec.rel_s(r.log_time_ns)
         for ref in recorded.inputs:
             key = (ref.topic, ref.seq & 0xFFFFFFFF, ref.stamp_ns)
+            if held.get(ref.topic) == key:
+                continue
             received = decoded.get(key)
             if received is None:
                 found = inputs.get(key)
@@ -252,6 +257,8 @@ def _rerun(path: str | Path, rec, meta: dict[str, str], mission_file: str, sets:
                                     ref.sender or "recording", ref.received_ns or found.publish_time_ns)
                 decoded[key] = received
             collector.offer(received)
+            if ref.topic not in EVENT_TOPICS:
+                held[ref.topic] = key
         result = executive.tick(collector.take(recorded.timestamp.ToNanoseconds()))
         produced = result.snapshot
         if produced.mission != recorded.mission:

@@ -63,8 +63,7 @@ class Rate(py_trees.behaviour.Behaviour):
             self.initialise()
         if self.ctx.now_ns >= self._next_ns:
             self._next_ns += self.period_ns * max(1, (self.ctx.now_ns - self._next_ns) // self.period_ns + 1)
-            for node in self.decorated.tick():
-                yield node
+            yield from self.decorated.tick()
         self.status = self.decorated.status if self.decorated.status != Status.INVALID else Status.RUNNING
         self.feedback_message = self.decorated.feedback_message
         if self.status != Status.RUNNING:
@@ -99,12 +98,10 @@ class Guard(py_trees.composites.Composite):
                 if c.status != Status.INVALID:
                     c.stop(Status.INVALID)
             self.initialise()
-        for node in condition.tick():
-            yield node
+        yield from condition.tick()
         if condition.status == Status.SUCCESS:
             self.current_child = child
-            for node in child.tick():
-                yield node
+            yield from child.tick()
             new_status = child.status
             self.feedback_message = child.feedback_message
         else:
@@ -152,8 +149,7 @@ class Recovery(py_trees.composites.Composite):
         new_status = Status.RUNNING
         if not self._recovering:
             self.current_child = child
-            for node in child.tick():
-                yield node
+            yield from child.tick()
             if child.status == Status.FAILURE:
                 self.failures += 1
                 reason = _failed_leaf_text(child)
@@ -169,8 +165,7 @@ class Recovery(py_trees.composites.Composite):
                 self.feedback_message = child.feedback_message
         if self._recovering:
             self.current_child = recovery
-            for node in recovery.tick():
-                yield node
+            yield from recovery.tick()
             if recovery.status != Status.RUNNING:
                 self._recovering = False
                 recovery.stop(Status.INVALID)

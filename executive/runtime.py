@@ -11,8 +11,10 @@ newest one rides on every MissionStatus (command_id, command_accepted, command_r
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import py_trees
 from py_trees.common import Status
@@ -23,6 +25,7 @@ from executive.inputs import InputSnapshot
 from executive.mission.model import Mission
 from skills.context import ExecutiveContext, TickOutputs
 from skills.goal_range import goal_problem
+from skills.inputs import input_ref
 
 S = m.MissionStatus
 C = m.OperatorCommand
@@ -45,17 +48,51 @@ class CommandReply:
         return status
 
 
+class StatusFacts(NamedTuple):
+    """What a MissionStatus says, taken when it is due; the message is made from them when asked for."""
+
+    mission: str
+    state: "m.MissionStatus.State"
+    reason: str
+    tick: int
+    replans: int
+    now_ns: int
+    active_skill: str
+    reply: CommandReply | None  # the verdict on the newest operator command
+    goal: tuple[float, float] | None
+    pose: tuple[float, float, float] | None
+
+    def message(self) -> m.MissionStatus:
+        st = m.MissionStatus(mission=self.mission, state=self.state, reason=self.reason, tick=self.tick,
+                             replans=self.replans)
+        st.timestamp.FromNanoseconds(self.now_ns)
+        st.active_skill = self.active_skill
+        if self.reply is not None:
+            self.reply.fill(st)
+        goal, pose = self.goal, self.pose
+        if goal is not None:
+            st.goal.x, st.goal.y = goal
+            if pose is not None:
+                st.distance_to_goal_m = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
+        return st
+
+
 @dataclass
 class TickResult:
     tick: int
     command: m.VelocityCommand
     snapshot: m.TreeSnapshot
-    status: m.MissionStatus
+    status_facts: StatusFacts
     status_changed: bool
     outputs: TickOutputs = field(default_factory=TickOutputs)
     # This tick's verdicts in arrival order; ``status`` carries the last. A publisher sends one status
     # per earlier verdict too, so two commands in one tick both get an answer.
     replies: tuple[CommandReply, ...] = ()
+
+    @functools.cached_property
+    def status(self) -> m.MissionStatus:
+        """The tick's MissionStatus, made on first use: a publisher sends it, a rerun never reads it."""
+        return self.status_facts.message()
 
 
 class Executive:
@@ -74,8 +111,9 @@ class Executive:
         for b in self.nodes:
             self._nodes_template.nodes.add(id=self._ids[id(b)], parent_id=self._parents[id(b)], name=b.name,
                                            kind=getattr(b, "sk8o_kind", type(b).__name__))
-        # The nodes as the last snapshot showed them: a tick rewrites only the nodes whose status,
-        # feedback or name changed, then every snapshot starts as one C-level copy of them.
+        # The nodes and input references as the last snapshot showed them: a tick rewrites only the nodes
+        # whose status, feedback or name changed and the references to new messages, then every snapshot
+        # starts as one C-level copy of them.
         self._nodes_state = m.TreeSnapshot()
         self._nodes_state.CopyFrom(self._nodes_template)
         self._node_shown: list[tuple[str, str, str]] = [("", "", b.name) for b in self.nodes]  # the template's
@@ -87,6 +125,7 @@ class Executive:
         self._map_id: str | None = None  # the map frame of the mission's first pose
         self.last_reply: CommandReply | None = None  # the verdict on the newest operator command
         self._replies = 0  # verdicts so far: each one is a status change, even when the state stays
+        self._inputs_shown: list[tuple[str, int, int, int, str]] = []  # what each kept input reference says
 
     # --- operator ---------------------------------------------------------------------------------
     def _apply_command(self, cmd: m.OperatorCommand) -> CommandReply:
@@ -191,11 +230,11 @@ class Executive:
         if snapshot.pose is not None:  # the frame this decision saw: frame -> motor latency
             command.frame_stamp.CopyFrom(snapshot.pose.timestamp)
         snap = self._snapshot(snapshot, command)
-        status = self.status(snapshot)
-        key = (status.state, status.reason, status.active_skill, self._replies)
+        facts = self._status_facts(snapshot)
+        key = (facts.state, facts.reason, facts.active_skill, self._replies)
         changed = key != self._last_status_key
         self._last_status_key = key
-        return TickResult(self.tick_count, command, snap, status, changed, ctx.out, replies)
+        return TickResult(self.tick_count, command, snap, facts, changed, ctx.out, replies)
 
     def _snapshot(self, snapshot: InputSnapshot, command: m.VelocityCommand) -> m.TreeSnapshot:
         shown = self._node_shown
@@ -206,30 +245,40 @@ class Executive:
                 shown[i] = now
                 node = self._node_msgs[i]
                 node.status, node.feedback, node.name = now
+        self._show_inputs(snapshot)
         snap = m.TreeSnapshot()
         snap.CopyFrom(self._nodes_state)
         snap.tick, snap.mission, snap.root_status = self.tick_count, self.mission.name, self.root.status.name
-        snap.timestamp.FromNanoseconds(snapshot.now_ns)
+        snap.timestamp.CopyFrom(command.timestamp)  # the tick's clock, as the command carries it
         for k, v in sorted(self.ctx.blackboard.take_changes().items()):
             snap.blackboard_changes.add(key=k, value=v)
-        snap.inputs.extend(snapshot.refs())
         snap.command.CopyFrom(command)
         return snap
 
+    def _show_inputs(self, snapshot: InputSnapshot) -> None:
+        """Make the kept input references `snapshot.refs()`: most inputs (grid, tracking, floor) stay the
+        same for many ticks, so only the references to new messages are rewritten, in place."""
+        received = [*(r for _, r in sorted(snapshot.latest.items())), *snapshot.commands]
+        says = [(r.topic, r.seq, r.stamp_ns, r.received_ns or 0, r.sender) for r in received]
+        kept, shown = self._nodes_state.inputs, self._inputs_shown
+        if len(says) != len(shown):  # an input or a command came or went: all anew
+            del kept[:]
+            kept.extend(input_ref(r) for r in received)
+            self._inputs_shown = says
+            return
+        for i, now in enumerate(says):
+            if now != shown[i]:
+                shown[i] = now
+                ref = kept[i]
+                ref.topic, ref.seq, ref.stamp_ns, ref.received_ns, ref.sender = now
+
     def status(self, snapshot: InputSnapshot) -> m.MissionStatus:
-        st = m.MissionStatus(mission=self.mission.name, state=self.state, reason=self.reason,
-                             tick=self.tick_count, replans=self.ctx.counters["replans"])
-        st.timestamp.FromNanoseconds(snapshot.now_ns)
-        st.active_skill = _active_skill(self._leaves) if self.state == S.RUNNING else ""
-        if self.last_reply is not None:
-            self.last_reply.fill(st)
-        goal = self.ctx.goal()
-        pose = snapshot.robot_xy_yaw()
-        if goal is not None:
-            st.goal.x, st.goal.y = goal
-            if pose is not None:
-                st.distance_to_goal_m = math.hypot(goal[0] - pose[0], goal[1] - pose[1])
-        return st
+        return self._status_facts(snapshot).message()
+
+    def _status_facts(self, snapshot: InputSnapshot) -> StatusFacts:
+        return StatusFacts(self.mission.name, self.state, self.reason, self.tick_count, self.ctx.counters["replans"],
+                           snapshot.now_ns, _active_skill(self._leaves) if self.state == S.RUNNING else "",
+                           self.last_reply, self.ctx.goal(), snapshot.robot_xy_yaw())
 
     @property
     def finished(self) -> bool:

@@ -40,6 +40,26 @@ def _jsonable(value: Any) -> Any:
     return value
 
 
+def _float_json(value: float) -> str:
+    """What the encoder writes for a float of `_jsonable`: the repr of the rounded value (NaN and infinity aside)."""
+    rounded = round(value, 4)
+    return float.__repr__(rounded) if math.isfinite(rounded) else _JSON.encode(rounded)
+
+
+def _encode(value: Any) -> str:
+    """``_JSON.encode(_jsonable(value))``, with a float and a pair of floats written directly.
+
+    The follower writes those every tick (cross-track, carrot, free distance); the general encoder
+    sets itself up anew on every call, which costs more than the writing.
+    """
+    kind = type(value)
+    if kind is float:
+        return _float_json(value)
+    if kind is tuple and len(value) == 2 and type(value[0]) is float and type(value[1]) is float:
+        return f"[{_float_json(value[0])}, {_float_json(value[1])}]"
+    return _JSON.encode(_jsonable(value))
+
+
 class PortError(RuntimeError):
     """A skill read or wrote a blackboard key its spec does not declare (a programming error).
 
@@ -112,7 +132,7 @@ class Blackboard:
     def set(self, key: str, value: Any) -> None:
         self._check("write", key)
         self._data[key] = value
-        self._changes[key] = _JSON.encode(_jsonable(value))
+        self._changes[key] = _encode(value)
 
     def delete(self, key: str) -> None:
         self._check("write", key)

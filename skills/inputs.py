@@ -8,8 +8,10 @@ tick is a function of (snapshot, clock, tree state) and a recording can reproduc
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 
@@ -32,6 +34,11 @@ class GridView:
     stamp_ns: int
 
     def known_cells(self) -> int:
+        """Cells seen free or occupied: counted once per grid (map_while_stationary asks every tick)."""
+        return self._known_cells
+
+    @functools.cached_property
+    def _known_cells(self) -> int:  # a view never changes once made
         c = classify(self.log_odds)
         return int(np.count_nonzero((c == FREE) | (c == OCCUPIED)))
 
@@ -69,6 +76,10 @@ class InputSnapshot:
 
     def odometry(self) -> Odometry | None:
         """Measured motion from the motor board, when it reports it (``odometry_valid``)."""
+        return self._odometry
+
+    @functools.cached_property
+    def _odometry(self) -> Odometry | None:  # asked by the motion memory and the stall check, every tick
         r = self.latest.get("robot/state")
         if r is None or not getattr(r.msg, "odometry_valid", False):
             return None
@@ -93,17 +104,17 @@ class InputSnapshot:
         r = self.latest.get("slam/pose")
         if r is None:
             return math.inf
-        data_ns = r.msg.timestamp.ToNanoseconds()
-        if data_ns - r.received_ns > _FUTURE_TOLERANCE_NS:
+        data_ns, received_ns = self._pose_stamp_ns, cast(int, r.received_ns)  # set by Received itself
+        if data_ns - received_ns > _FUTURE_TOLERANCE_NS:
             return math.inf
-        return (self.now_ns - min(r.received_ns, data_ns)) / 1e9
+        return (self.now_ns - min(received_ns, data_ns)) / 1e9
 
     def pose_problem(self, stale_after_s: float) -> str | None:
         """Why the newest pose may not be driven on (None when it may)."""
         r = self.latest.get("slam/pose")
         if r is None:
             return "no pose yet"
-        ahead_s = (r.msg.timestamp.ToNanoseconds() - r.received_ns) / 1e9
+        ahead_s = (self._pose_stamp_ns - cast(int, r.received_ns)) / 1e9
         if ahead_s > FUTURE_STAMP_TOLERANCE_S:
             return f"pose stamped {ahead_s:.2f} s in the future (tolerance {FUTURE_STAMP_TOLERANCE_S:g} s)"
         age_s = self.pose_age_s()
@@ -111,17 +122,28 @@ class InputSnapshot:
             return f"pose {age_s:.2f} s old"
         return None
 
+    @functools.cached_property
+    def _pose_stamp_ns(self) -> int:
+        """The newest pose's data timestamp: the tracking guard, the motion memory and the stall check each
+        ask how fresh the pose is, every tick (a snapshot never changes once taken)."""
+        r = self.latest["slam/pose"]
+        return r.msg.timestamp.ToNanoseconds()
+
     def robot_xy_yaw(self) -> tuple[float, float, float] | None:
+        return self._robot_xy_yaw
+
+    @functools.cached_property
+    def _robot_xy_yaw(self) -> tuple[float, float, float] | None:  # asked by most skills, every tick
         pose = self.pose
         if pose is None:
             return None
         return pose.robot.x_m, pose.robot.y_m, pose.robot.yaw_rad
 
     def refs(self) -> list[m.InputRef]:
-        return [_ref(r) for _, r in sorted(self.latest.items())] + [_ref(c) for c in self.commands]
+        return [input_ref(r) for _, r in sorted(self.latest.items())] + [input_ref(c) for c in self.commands]
 
 
-def _ref(r: Received) -> m.InputRef:
+def input_ref(r: Received) -> m.InputRef:
     """What `sk8o rerun` needs to find the message again and hand it over as the executive got it."""
     return m.InputRef(topic=r.topic, seq=r.seq, stamp_ns=r.stamp_ns, received_ns=r.received_ns or 0,
                       sender=r.sender)

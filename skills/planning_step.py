@@ -43,9 +43,19 @@ def _costmap_config(robot_radius_m: Any, clearance_m: Any, inflation_cells: Any,
                          infer_gap_m=float(infer_gap_m), shadow_reach_m=float(shadow_reach_m))
 
 
+_NO_MARKS = np.zeros((0, 2))
+_NO_MARKS.flags.writeable = False
+
+
 def marked_obstacles(ctx: ExecutiveContext) -> np.ndarray:
-    """Map points the executive itself marked occupied (where the robot stalled)."""
-    return np.asarray(ctx.blackboard.get(keys.MARKED_OBSTACLES, []), dtype=float).reshape(-1, 2)
+    """Map points the executive itself marked occupied (where the robot stalled).
+
+    None yet (nearly always): one shared empty array, not a new one for each costmap question a tick asks.
+    """
+    marks = ctx.blackboard.get(keys.MARKED_OBSTACLES)
+    if marks is None or (isinstance(marks, list) and not marks):
+        return _NO_MARKS
+    return np.asarray(marks, dtype=float).reshape(-1, 2)
 
 
 def costmap_for(ctx: ExecutiveContext, grid: GridView, params: dict[str, Any]) -> Costmap:
@@ -88,6 +98,14 @@ def path_blocked(ctx: ExecutiveContext, grid: GridView, path_xy: np.ndarray, par
     return bool(mask[rows[inside], cols[inside]].any())
 
 
+def _padded(cells: np.ndarray, widths: tuple[tuple[int, int], tuple[int, int]], value: float | bool) -> np.ndarray:
+    """``np.pad`` of ``cells`` with ``value``; the array itself when nothing is added (the search only reads
+    what it is given, and a plan whose pose and goal lie well inside the grid need not copy four grids)."""
+    if widths == ((0, 0), (0, 0)):
+        return cells
+    return np.pad(cells, widths, constant_values=value)
+
+
 def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: dict[str, Any], *,
               trigger: str, keep_unless_shorter_by_m: float | None = None) -> tuple[bool, str]:
     """Plan from the current pose; adopt and publish the path. Returns (ok, what happened)."""
@@ -102,14 +120,15 @@ def plan_once(ctx: ExecutiveContext, goal: tuple[float, float] | None, params: d
     try:
         costmap = costmap_for(ctx, grid, params)
         widths, geometry = cover_points(grid.geometry, [pose[:2], goal])
-        log_odds = np.pad(grid.log_odds, widths, constant_values=0.0)  # unknown beyond the map
+        log_odds = _padded(grid.log_odds, widths, 0.0)  # unknown beyond the map
         closed, seen_closed = costmap.blocked, costmap.seen_blocked
         if costmap.goal_inside_outline(*grid.geometry.cell_of(*goal)):
-            closed = closed | costmap.outside_outline  # the goal is in the seen room: stay in it
-            seen_closed = seen_closed | costmap.outside_outline
-        blocked = np.pad(closed, widths, constant_values=False)
-        relaxed = np.pad(seen_closed, widths, constant_values=False)
-        shadow = np.pad(costmap.shadow, widths, constant_values=False)
+            outside = costmap.outside_outline
+            closed = closed | outside  # the goal is in the seen room: stay in it
+            seen_closed = seen_closed | outside
+        blocked = _padded(closed, widths, False)
+        relaxed = _padded(seen_closed, widths, False)
+        shadow = _padded(costmap.shadow, widths, False)
         rows, cols = planning_window(log_odds, geometry, [pose[:2], goal])
         log_odds, geometry = log_odds[rows, cols], crop(geometry, rows, cols)
         result = plan_path(log_odds, geometry, pose[:2], goal, blocked=blocked[rows, cols],

@@ -7,9 +7,8 @@ from py_trees.common import Status
 
 from skills import keys
 from skills.base import Skill
-from skills.control.path import Polyline
 from skills.params import ALLOW_UNKNOWN, COSTMAP_PARAMS, PLANNER, goal_param
-from skills.planning.route import as_polyline, distance_to_path
+from skills.planning.route import StrayCheck, as_polyline
 from skills.planning_step import path_blocked, plan_once
 from skills.spec import Param, behaviour_for, register_skill
 
@@ -46,11 +45,11 @@ class Replan(Skill):
     current; FAILURE when no path exists (reason from the planner). Halted: nothing to undo.
     """
 
-    def _polyline(self, path: np.ndarray) -> Polyline:
-        """The adopted path's Polyline, built once per path (the stray check asks every tick)."""
+    def _stray_check(self, path: np.ndarray) -> StrayCheck:
+        """The adopted path's stray check, made once per path (it is asked every tick)."""
         cached = getattr(self, "_route", None)
         if cached is None or cached[0] is not path:
-            cached = self._route = (path, as_polyline(path))
+            cached = self._route = (path, StrayCheck(as_polyline(path)))
         return cached[1]
 
     def initialise(self) -> None:
@@ -71,7 +70,7 @@ class Replan(Skill):
             trigger = "goal_changed"
         elif grid is not None and grid.seq != self._last_grid_seq and path_blocked(ctx, grid, path, self.params, pose):
             trigger = "blocked"
-        elif pose is not None and distance_to_path(pose, self._polyline(path)) > self.params["stray_distance_m"]:
+        elif pose is not None and self._stray_check(path).beyond(pose, self.params["stray_distance_m"]):
             trigger = "strayed"
         elif ctx.now_ns - self._last_ns >= self.params["period_s"] * 1e9:
             trigger = "period"

@@ -151,8 +151,8 @@ class CarrotFollower:
         ``check`` applies the free-space rule (:mod:`skills.control.free_space`) around this pose: along
         the path, to the carrot, and along the arc the command would drive. None drives without it.
         """
-        x, y, yaw = (float(v) for v in pose_xy_yaw)
-        if not all(math.isfinite(v) for v in (x, y, yaw)):
+        x, y, yaw = float(pose_xy_yaw[0]), float(pose_xy_yaw[1]), float(pose_xy_yaw[2])
+        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(yaw)):
             raise FollowerError(f"pose must be finite, got {pose_xy_yaw}")
         if not (math.isfinite(dt_s) and dt_s > 0):
             raise FollowerError(f"dt_s must be positive, got {dt_s}")
@@ -167,26 +167,28 @@ class CarrotFollower:
             projection = path.project(here, self._s_m, self._s_m + p.progress_window_m)
         self._s_m = max(self._s_m, projection.s_m)
         remaining_m = max(path.length_m - self._s_m, 0.0)
-        end_dx, end_dy = float(path.end[0]) - x, float(path.end[1]) - y
+        end_x, end_y = path.end_xy
+        end_dx, end_dy = end_x - x, end_y - y
         to_end_m = math.sqrt(end_dx * end_dx + end_dy * end_dy)  # what np.linalg.norm works out, in floats
         near_end = remaining_m <= p.lookahead_m + p.goal_tolerance_m
         if self._done or (near_end and to_end_m <= p.goal_tolerance_m):
             self._done = True
             self._speed_mps = self._yaw_rate_rps = 0.0
-            return Command(0.0, 0.0, (float(path.end[0]), float(path.end[1])), 0.0,
+            return Command(0.0, 0.0, (end_x, end_y), 0.0,
                            projection.cross_track_m, True)
 
         free = check.along_path(path, self._s_m) if check is not None else None
         lookahead_m = self._lookahead_m()
-        carrot = self._carrot(path, here, lookahead_m, near_end)
+        carrot = self._carrot(path, here, to_end_m, lookahead_m, near_end)
         if check is not None:
             carrot = self._reachable_carrot(path, here, carrot, check)
-        heading_error = float(wrap_angle(math.atan2(carrot[1] - y, carrot[0] - x) - yaw))
+        carrot_x, carrot_y = float(carrot[0]), float(carrot[1])
+        heading_error = float(wrap_angle(math.atan2(carrot_y - y, carrot_x - x) - yaw))
         # The error to the path itself (its direction just ahead of the robot) decides turning in place:
         # at a corner the robot pivots on the corner, not where the carrot first swings round it.
-        ahead = path.point_at(self._s_m + p.turn_preview_m) - here
-        path_error = float(wrap_angle(math.atan2(ahead[1], ahead[0]) - yaw)) \
-            if float(np.hypot(*ahead)) > 0.02 else heading_error
+        ahead_x, ahead_y = self._towards(path, self._s_m + p.turn_preview_m, x, y)
+        path_error = float(wrap_angle(math.atan2(ahead_y, ahead_x) - yaw)) \
+            if float(np.hypot(ahead_x, ahead_y)) > 0.02 else heading_error
         mode = ""
         if abs(path_error) > p.turn_in_place_rad or (self._turning and abs(path_error) > p.turn_resume_rad):
             self._turning = True
@@ -214,8 +216,8 @@ class CarrotFollower:
             if speed > arc_limit:
                 # The law's arc cuts in towards an obstacle: follow the path's own direction instead
                 # (the path is clear), on the spot if even that arc is not.
-                tangent = path.point_at(self._s_m + 0.15) - here
-                along_path = self._turn_rate(float(wrap_angle(math.atan2(tangent[1], tangent[0]) - yaw)))
+                tangent_x, tangent_y = self._towards(path, self._s_m + 0.15, x, y)
+                along_path = self._turn_rate(float(wrap_angle(math.atan2(tangent_y, tangent_x) - yaw)))
                 path_limit = self._free_space_limit(check.along_motion(speed, along_path))
                 if path_limit > arc_limit:
                     yaw_rate, arc_limit = along_path, path_limit
@@ -224,7 +226,7 @@ class CarrotFollower:
                 speed = self._speed_mps = min(speed, arc_limit)
                 self._yaw_rate_rps = yaw_rate
                 mode = "limited by the footprint check"
-        return Command(speed, yaw_rate, (float(carrot[0]), float(carrot[1])), remaining_m,
+        return Command(speed, yaw_rate, (carrot_x, carrot_y), remaining_m,
                        projection.cross_track_m, False, heading_error, mode, limit, free)
 
     # --- internals -----------------------------------------------------------------------
@@ -252,9 +254,16 @@ class CarrotFollower:
                                  p.min_lookahead_m, p.max_lookahead_m))
         return p.lookahead_m
 
-    def _carrot(self, path: Polyline, here: np.ndarray, lookahead_m: float,
+    @staticmethod
+    def _towards(path: Polyline, s_m: float, x: float, y: float) -> tuple[float, float]:
+        """The vector from (x, y) to the path's point at ``s_m``: what numpy's point - here gives."""
+        px, py = path.xy_at(s_m)
+        return px - x, py - y
+
+    def _carrot(self, path: Polyline, here: np.ndarray, to_end_m: float, lookahead_m: float,
                 near_end: bool) -> np.ndarray:
-        if near_end and float(np.linalg.norm(path.end - here)) <= lookahead_m:
+        """Where the path leaves the look-ahead circle; ``to_end_m``: the robot's distance to the path's end."""
+        if near_end and to_end_m <= lookahead_m:
             return path.end.copy()
         found = path.exit_point(here, lookahead_m, self._s_m)
         if found is not None:

@@ -6,18 +6,25 @@ the clearance margin plus half a cell (the planner's blocked radius, so the two 
 the robot already is. Cells under the robot's current footprint count as free: it stands there, and the
 camera never sees the floor under itself. The first sample that breaks the rule ends the free
 distance; the follower stops before it and turns to look at it.
+
+The follower asks three times a tick, and nearly always nothing is ahead. Those answers come from what
+each costmap keeps about itself (cells that pass the rule outright, a summed-area table of the cells
+that do not): a box round the samples, or a stretch of the path, holding no such cell passes as a
+whole. Only samples that may fail go through the rule cell by cell; the answers are the same.
 """
 
 from __future__ import annotations
 
 import functools
+import math
 import weakref
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from common.gridmap import FREE
+from common.gridmap import FREE, GridGeometry
 from skills.control.path import Polyline
 
 if TYPE_CHECKING:  # the costmap is the planning library's; only its arrays are read here
@@ -54,7 +61,15 @@ class _Lookups:
 
     seen_free: np.ndarray  # flat: every cell of a footprint centred here lies in the grid and is seen free
     occupied_distance_m: np.ndarray  # flat view of the costmap's distances
+    clear: np.ndarray  # flat, the grid with a ring of cells round it: passes the rule outright (_all_clear)
+    origin: np.ndarray  # the grid's origin (x, y)
+    ring: np.ndarray  # (column, row) of the ring's far side: (width, height); its near side is -1
+    strides: np.ndarray  # (1, width + 2): a (column, row) pair's offset in ``clear``, less ``first``
+    first: int  # where cell (0, 0) sits in ``clear``
+    unclear_before: np.ndarray  # summed-area table of the ringed grid's cells that are not clear
+    boxes: "_Boxes"  # box questions answered from it
     here: tuple[tuple[float, float], float] = ((np.nan, np.nan), np.inf)  # last robot point, its distance
+    path_cover: "_PathCover | None" = None  # the last path asked about (_stretch_clear)
 
 
 _LOOKUPS: "weakref.WeakKeyDictionary[Costmap, _Lookups]" = weakref.WeakKeyDictionary()
@@ -82,8 +97,166 @@ def _lookups(costmap: "Costmap") -> _Lookups:
         seen_free = np.ones(g.shape, dtype=bool)
         for a, b in zip(dr.tolist(), dc.tolist(), strict=True):
             seen_free &= padded[k + a:k + a + g.height, k + b:k + b + g.width]
-        found = _LOOKUPS[costmap] = _Lookups(seen_free.ravel(), costmap.occupied_distance_m.ravel())
+        clear = np.zeros((g.height + 2, g.width + 2), dtype=bool)  # the ring: outside the map, never clear
+        clear[1:-1, 1:-1] = seen_free & (costmap.occupied_distance_m > costmap.keep_out_m - 1e-9)
+        unclear_before = np.zeros((g.height + 3, g.width + 3), dtype=np.int64)  # [i, j]: in rows < i, cols < j
+        unclear_before[1:, 1:] = np.cumsum(np.cumsum(~clear, axis=0), axis=1)
+        found = _LOOKUPS[costmap] = _Lookups(
+            seen_free.ravel(), costmap.occupied_distance_m.ravel(), clear.ravel(),
+            np.array([g.origin_x_m, g.origin_y_m]), np.array([g.width, g.height], dtype=np.int64),
+            np.array([1, g.width + 2], dtype=np.int64), g.width + 3, unclear_before, _Boxes(g, unclear_before))
     return found
+
+
+_ROUNDING_M = 1e-9
+"""How far a sample may lie from where its maths puts it (float rounding is a millionth of this)."""
+
+_PIECE_M = 0.1
+"""Longest piece of a stretch that one box vouches for: short pieces make tight boxes."""
+
+
+class _Boxes:
+    """Whether a map box meets a cell that fails the rule outright, from a summed-area table of such cells.
+
+    Four reads answer for any box; off the map, the ring's cells are never clear.
+    """
+
+    def __init__(self, geometry: GridGeometry, unclear_before: np.ndarray) -> None:
+        self._origin_x, self._origin_y = geometry.origin_x_m, geometry.origin_y_m
+        self._cell = geometry.cell_size_m
+        self._last_column, self._last_row = geometry.width + 1, geometry.height + 1  # the far side of the ring
+        self._unclear_before = unclear_before  # [i, j]: cells not clear in ringed rows < i, columns < j
+
+    def clear(self, x0: float, y0: float, x1: float, y1: float) -> bool:
+        """Every footprint centre in [x0, x1] x [y0, y1] (map metres) passes the rule outright."""
+        cell = self._cell
+        try:  # the ringed grid's columns and rows: the grid's own plus one
+            c0 = math.floor((x0 - _ROUNDING_M - self._origin_x) / cell) + 1
+            c1 = math.floor((x1 + _ROUNDING_M - self._origin_x) / cell) + 1
+            r0 = math.floor((y0 - _ROUNDING_M - self._origin_y) / cell) + 1
+            r1 = math.floor((y1 + _ROUNDING_M - self._origin_y) / cell) + 1
+        except (ValueError, OverflowError):  # not finite: the rule itself says what it makes of it
+            return False
+        # Clamped onto the ringed grid (a box beyond it keeps a ring cell); the table's far corner is one on.
+        last_c, last_r = self._last_column, self._last_row
+        c0 = 0 if c0 < 0 else last_c if c0 > last_c else c0
+        r0 = 0 if r0 < 0 else last_r if r0 > last_r else r0
+        c1 = 1 if c1 < 0 else last_c + 1 if c1 > last_c else c1 + 1
+        r1 = 1 if r1 < 0 else last_r + 1 if r1 > last_r else r1 + 1
+        u = self._unclear_before.item
+        return bool(u(r1, c1) - u(r0, c1) - u(r1, c0) + u(r0, c0) == 0)
+
+
+def _segment_clear(costmap: "Costmap", ax: float, ay: float, bx: float, by: float) -> bool:
+    """Every point of the straight line from a to b passes the rule outright.
+
+    Its bounding box first (open space); near an obstacle, one box per short piece (tight boxes).
+    """
+    boxes = _lookups(costmap).boxes
+    if boxes.clear(min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)):
+        return True
+    pieces = math.ceil(math.hypot(bx - ax, by - ay) / _PIECE_M)
+    if pieces <= 1:
+        return False
+    x0, y0 = ax, ay
+    for i in range(1, pieces + 1):
+        x1, y1 = (ax + (bx - ax) * i / pieces, ay + (by - ay) * i / pieces) if i < pieces else (bx, by)
+        if not boxes.clear(min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1)):
+            return False
+        x0, y0 = x1, y1
+    return True
+
+
+def _arc_clear(costmap: "Costmap", x: float, y: float, yaw: float, curvature: float, reach_m: float) -> bool:
+    """Every point of the arc `free_along_motion` samples passes the rule outright.
+
+    No point of a piece of arc lies farther from the piece's midpoint than half its length: a box that
+    wide round the midpoint (widened by what rounding can move the samples where the curvature is
+    slight), for the whole arc first, then for short pieces.
+    """
+    if abs(curvature) <= 1e-9:  # `free_along_motion` drives it straight
+        return _segment_clear(costmap, x, y, x + reach_m * math.cos(yaw), y + reach_m * math.sin(yaw))
+    boxes = _lookups(costmap).boxes
+    rounding_m = 1e-6 + 1e-14 / abs(curvature)
+    pieces = math.ceil(reach_m / _PIECE_M)
+    return _arc_pieces_clear(boxes, x, y, yaw, curvature, reach_m, 1, rounding_m) or (
+        pieces > 1 and _arc_pieces_clear(boxes, x, y, yaw, curvature, reach_m, pieces, rounding_m))
+
+
+def _arc_pieces_clear(boxes: _Boxes, x: float, y: float, yaw: float, curvature: float, reach_m: float,
+                      pieces: int, rounding_m: float) -> bool:
+    """The arc cut into ``pieces`` equal pieces, each held by the box round its midpoint."""
+    half = reach_m / pieces / 2.0
+    reach = half + rounding_m
+    sin_yaw, cos_yaw = math.sin(yaw), math.cos(yaw)
+    for i in range(pieces):
+        heading = yaw + curvature * (2 * i + 1) * half
+        mx = x + (math.sin(heading) - sin_yaw) / curvature
+        my = y - (math.cos(heading) - cos_yaw) / curvature
+        if not boxes.clear(mx - reach, my - reach, mx + reach, my + reach):
+            return False
+    return True
+
+
+@dataclass(frozen=True)
+class _PathCover:
+    """One path against one costmap: which of its short straight pieces pass the rule outright."""
+
+    path: Polyline
+    starts: list[float]  # arc length where each piece starts (the last entry: the path's end)
+    unclear_before: np.ndarray  # [i]: how many of pieces 0 .. i - 1 meet a cell that is not clear
+
+
+def _path_cover(costmap: "Costmap", path: Polyline) -> _PathCover:
+    """The path cut at its vertices and every half cell, each piece's box read from the summed-area table."""
+    g = costmap.geometry
+    cuts = np.union1d(np.arange(0.0, path.length_m, g.cell_size_m / 2.0), np.append(path.s_start, path.length_m))
+    ends = path.points_at(cuts)
+    lo, hi = np.minimum(ends[:-1], ends[1:]), np.maximum(ends[:-1], ends[1:])
+    origin = np.array([g.origin_x_m, g.origin_y_m])
+    ring = np.array([g.width + 1, g.height + 1])
+    c0, r0 = np.clip(np.floor((lo - _ROUNDING_M - origin) / g.cell_size_m) + 1, 0, ring).astype(np.int64).T
+    c1, r1 = np.clip(np.floor((hi + _ROUNDING_M - origin) / g.cell_size_m) + 1, 0, ring).astype(np.int64).T
+    u = _lookups(costmap).unclear_before
+    unclear = (u[r1 + 1, c1 + 1] - u[r0, c1 + 1] - u[r1 + 1, c0] + u[r0, c0]) > 0
+    unclear_before = np.zeros(len(unclear) + 1, dtype=np.int64)
+    unclear_before[1:] = np.cumsum(unclear)
+    return _PathCover(path, cuts.tolist(), unclear_before)
+
+
+def _stretch_clear(costmap: "Costmap", path: Polyline, s_from_m: float, s_to_m: float) -> bool:
+    """Every point of ``path`` between the two arc lengths passes the rule outright.
+
+    Between two cuts (`_path_cover`) the path is straight, so the box of the cut points holds it; the
+    cover is kept with the costmap for the path last asked about.
+    """
+    lookups = _lookups(costmap)
+    cover = lookups.path_cover
+    if cover is None or cover.path is not path:
+        cover = lookups.path_cover = _path_cover(costmap, path)
+    last = len(cover.starts) - 2  # the last piece
+    if last < 0:
+        return False
+    first_piece = min(max(bisect_right(cover.starts, s_from_m) - 1, 0), last)
+    last_piece = min(max(bisect_left(cover.starts, s_to_m) - 1, 0), last)
+    u = cover.unclear_before
+    return bool(u.item(last_piece + 1) - u.item(first_piece) == 0)
+
+
+def _all_clear(costmap: "Costmap", pts: np.ndarray) -> bool:
+    """Every footprint centre in ``pts`` passes the rule outright: in the map, its footprint seen free and
+    beyond the keep-out distance of every occupied cell.
+
+    The common case (nothing ahead), answered in a handful of numpy calls instead of the full rule's two
+    dozen. False decides nothing: the samples then go through the full rule (`_footprint_ok`), which may
+    still allow them (cells under the robot, a robot already nearer an obstacle than the clearance). The
+    cells are the ones `GridGeometry.cell_of` gives (the same operations on both columns at once).
+    """
+    lookups = _lookups(costmap)
+    cells = np.floor((pts - lookups.origin) / costmap.geometry.cell_size_m).astype(np.int64)  # (column, row)
+    np.minimum(np.maximum(cells, -1, out=cells), lookups.ring, out=cells)  # a centre off the map: on the ring
+    clear = lookups.clear[cells @ lookups.strides + lookups.first]
+    return int(np.count_nonzero(clear)) == len(clear)  # what .all() says, without its Python-level wrapper
 
 
 def _distance_here(costmap: "Costmap", lookups: _Lookups, robot_xy: tuple[float, float]) -> float:
@@ -139,6 +312,14 @@ def _first_bad(s: np.ndarray, pts: np.ndarray, ok: np.ndarray, inside: np.ndarra
     return FreeAhead(float(max(0.0, s[i] - s[0] - step)), (float(pts[i, 0]), float(pts[i, 1])), reason)
 
 
+def _walk(costmap: "Costmap", s: np.ndarray, pts: np.ndarray, robot_xy: tuple[float, float], step: float
+          ) -> FreeAhead:
+    """The rule along footprint centres ``pts`` at arc lengths ``s``: the full rule only when one may fail."""
+    if _all_clear(costmap, pts):
+        return FreeAhead(float(s[-1] - s[0]))
+    return _first_bad(s, pts, *_footprint_ok(costmap, pts, robot_xy), step)
+
+
 def free_ahead(costmap: "Costmap", path: Polyline, s_from_m: float, robot_xy: tuple[float, float],
                horizon_m: float = HORIZON_M) -> FreeAhead:
     """Walk the path from arc length ``s_from_m`` in half-cell steps and apply the rule above."""
@@ -146,9 +327,11 @@ def free_ahead(costmap: "Costmap", path: Polyline, s_from_m: float, robot_xy: tu
     s_end = min(path.length_m, s_from_m + horizon_m)
     if s_end <= s_from_m:
         return FreeAhead(0.0)
+    if _stretch_clear(costmap, path, s_from_m, s_end):  # what the samples below would all say
+        return FreeAhead(float(s_end - s_from_m))
     s = np.concatenate((np.arange(s_from_m, s_end, step), (s_end,)))
     pts = path.points_at(s)
-    return _first_bad(s, pts, *_footprint_ok(costmap, pts, robot_xy), step)
+    return _walk(costmap, s, pts, robot_xy, step)
 
 
 def free_along_motion(costmap: "Costmap", pose_xy_yaw: tuple[float, float, float], speed_mps: float,
@@ -161,9 +344,11 @@ def free_along_motion(costmap: "Costmap", pose_xy_yaw: tuple[float, float, float
     """
     step = costmap.geometry.cell_size_m / 2.0
     reach = max(abs(speed_mps) * horizon_s, min_reach_m)
-    s = np.concatenate((np.arange(0.0, reach, step), (reach,)))
     x, y, yaw = pose_xy_yaw
     curvature = yaw_rate_rps / speed_mps if abs(speed_mps) > 1e-6 else 0.0
+    if _arc_clear(costmap, x, y, yaw, curvature, reach):  # what the samples below would all say
+        return FreeAhead(float(reach))
+    s = np.concatenate((np.arange(0.0, reach, step), (reach,)))
     if abs(curvature) > 1e-9:
         heading = yaw + curvature * s
         xs = x + (np.sin(heading) - np.sin(yaw)) / curvature
@@ -172,18 +357,21 @@ def free_along_motion(costmap: "Costmap", pose_xy_yaw: tuple[float, float, float
         xs, ys = x + s * np.cos(yaw), y + s * np.sin(yaw)
     pts = np.empty((len(s), 2))
     pts[:, 0], pts[:, 1] = xs, ys
-    return _first_bad(s, pts, *_footprint_ok(costmap, pts, (x, y)), step)
+    return _walk(costmap, s, pts, (x, y), step)
 
 
 def free_along_segment(costmap: "Costmap", robot_xy: tuple[float, float], end_xy: tuple[float, float]
                        ) -> FreeAhead:
     """The same rule along the straight line from the robot to a point (a carrot)."""
     step = costmap.geometry.cell_size_m / 2.0
+    ax, ay, bx, by = float(robot_xy[0]), float(robot_xy[1]), float(end_xy[0]), float(end_xy[1])
+    length = float(np.hypot(bx - ax, by - ay))
+    if _segment_clear(costmap, ax, ay, bx, by):
+        return FreeAhead(length)  # what the samples below would all say
     a, b = np.asarray(robot_xy, dtype=float), np.asarray(end_xy, dtype=float)
-    length = float(np.hypot(*(b - a)))
     s = np.concatenate((np.arange(0.0, length, step), (length,)))
     pts = a + (b - a) * (s / max(length, 1e-12))[:, None]
-    return _first_bad(s, pts, *_footprint_ok(costmap, pts, robot_xy), step)
+    return _walk(costmap, s, pts, robot_xy, step)
 
 
 class FootprintCheck:

@@ -37,7 +37,7 @@ class MotionMemory:
         self.spacing_m = spacing_m
         self.odometry_timeout_ns = int(odometry_timeout_s * 1e9)
         self._trail: list[tuple[float, float]] = []
-        self._trail_array: np.ndarray | None = None  # the trail as an array, until it next changes
+        self._legs = np.zeros(0)  # the lengths of the trail's legs, kept in step with it (never rebuilt)
         self.pose: tuple[float, float, float] | None = None
         self.source = ""  # "slam", "odometry" or "" (no pose to trust)
         self.odometry_distance_m = 0.0  # driven on odometry alone since tracking was last good
@@ -72,23 +72,36 @@ class MotionMemory:
     def _add(self, x: float, y: float) -> None:
         trail = self._trail
         if trail:
-            if self._trail_array is None:  # asked every tick; the trail changes every few ticks at most
-                self._trail_array = np.asarray(trail)
-            pts = self._trail_array
-            d = np.hypot(pts[:, 0] - x, pts[:, 1] - y)
-            near = np.flatnonzero(d < self.spacing_m)
-            if len(near) and near[0] < len(trail) - 1:
-                del trail[near[0] + 1:]  # back over ground already on the trail: it is retraced
-                self._trail_array = None
+            near = self._first_near(x, y)
+            if near is not None and near < len(trail) - 1:
+                keep = near + 1
+                del trail[keep:]  # back over ground already on the trail: it is retraced
+                self._legs = self._legs[:keep - 1]
                 return
-            if d[-1] < self.spacing_m:
+            if near is not None:  # the newest point itself is near: nothing new
                 return
-        self._trail_array = None
+            last_x, last_y = trail[-1]
+            # One leg's np.hypot, the same number the whole trail's vectorised np.hypot gives it.
+            self._legs = np.append(self._legs, np.hypot(x - last_x, y - last_y))
         trail.append((x, y))
-        lengths = np.hypot(*np.diff(np.asarray(trail), axis=0).T) if len(trail) > 1 else np.zeros(0)
-        while len(trail) > 2 and lengths.sum() > self.trail_length_m:
+        while len(trail) > 2 and self._legs.sum() > self.trail_length_m:
             trail.pop(0)
-            lengths = lengths[1:]
+            self._legs = self._legs[1:]
+
+    def _first_near(self, x: float, y: float) -> int | None:
+        """Index of the first trail point nearer than the spacing to (x, y) (np.hypot's distance), or None.
+
+        Squared distances in floats settle all but the points at the spacing itself, to within a
+        millionth; those few are measured with np.hypot, as a whole-trail numpy pass would.
+        """
+        spacing = self.spacing_m
+        inside_sq, outside_sq = (spacing * (1.0 - 1e-6)) ** 2, (spacing * (1.0 + 1e-6)) ** 2
+        for i, (px, py) in enumerate(self._trail):
+            dx, dy = px - x, py - y
+            d_sq = dx * dx + dy * dy
+            if d_sq < inside_sq or (d_sq <= outside_sq and np.hypot(dx, dy) < spacing):
+                return i
+        return None
 
     def trail_xy(self) -> np.ndarray:
         """(N, 2) map points of the trail, oldest first."""

@@ -30,6 +30,9 @@ class Projection:
     cross_track_m: float  # signed: positive when the query point is left of the path
 
 
+PROJECTION_TIE_M = 1e-3
+"""`Polyline.project`'s default tie: points this much farther than the nearest count as equally near."""
+
 _FEW_SEGMENTS = 12
 """Windows of at most this many segments are projected in floats, longer ones with numpy."""
 
@@ -60,6 +63,7 @@ class Polyline:
         self.seg_len = np.linalg.norm(self.deltas, axis=1)
         self.s_start = np.concatenate([[0.0], np.cumsum(self.seg_len)])[:-1]
         self.length_m = float(self.seg_len.sum())
+        self.end_xy: tuple[float, float] = (float(pts[-1, 0]), float(pts[-1, 1]))
         # Per segment, fixed with the path: the divisors the queries use and where each segment ends.
         # Arc length only grows along the path, so the segments meeting a window are a contiguous run.
         self._s_end = self.s_start + self.seg_len
@@ -83,13 +87,20 @@ class Polyline:
 
     def point_at(self, s_m: float) -> np.ndarray:
         """Point at arc length ``s_m`` (clamped to the path)."""
+        return np.array(self.xy_at(s_m))
+
+    def xy_at(self, s_m: float) -> tuple[float, float]:
+        """`point_at` as two floats: the follower asks several times a tick and does float maths with it.
+
+        The same IEEE operations as a numpy start + delta * t, one coordinate at a time.
+        """
         s = min(max(s_m, 0.0), self.length_m)
         k = min(max(bisect_right(self._s_start_list, s) - 1, 0), len(self._s_start_list) - 1)
-        if self.seg_len[k] == 0.0:
-            start: np.ndarray = self.starts[k].copy()
-            return start
-        point: np.ndarray = self.starts[k] + self.deltas[k] * ((s - self._s_start_list[k]) / self.seg_len[k])
-        return point
+        sx, sy, dx, dy, seg_len, _, _, s0 = self._segments[k]
+        if seg_len == 0.0:
+            return sx, sy
+        t = (s - s0) / seg_len
+        return sx + dx * t, sy + dy * t
 
     def points_at(self, s_m: np.ndarray) -> np.ndarray:
         """Points at many arc lengths at once (clamped to the path), (N, 2)."""
@@ -100,14 +111,16 @@ class Polyline:
         return out
 
     def project(self, xy: np.ndarray, s_min_m: float = 0.0, s_max_m: float = np.inf,
-                tie_m: float = 1e-3) -> Projection:
+                tie_m: float = PROJECTION_TIE_M) -> Projection:
         """Nearest path point whose arc length lies in [s_min_m, s_max_m].
 
         Points within ``tie_m`` of the nearest distance count as equally near and the earliest
         wins, so a closed loop starts at its beginning, not at its end.
         """
         p = np.asarray(xy, dtype=float)
-        if not np.all(np.isfinite(p)):
+        # A point is two floats: math's check is the same answer without a numpy reduction per tick.
+        finite = math.isfinite(p[0]) and math.isfinite(p[1]) if p.shape == (2,) else bool(np.all(np.isfinite(p)))
+        if not finite:
             raise PathError(f"cannot project a non-finite point {p.tolist()} onto the path")
         # The usable segments: those whose arc-length span meets the window; none: every segment, whole.
         lo = bisect_left(self._s_end_list, s_min_m)
@@ -153,6 +166,19 @@ class Polyline:
         cross = dx * ry - dy * rx
         side = (1.0 if cross > 0 else -1.0 if cross < 0 else 0.0) if seg_len > 0 else 1.0
         return Projection(s0 + t * seg_len, np.array([fx, fy]), k, side * dist)
+
+    def distance_near(self, px: float, py: float, segment: int) -> float:
+        """Distance from (px, py) to the nearest of segments ``segment`` - 1 .. ``segment`` + 1 (in floats).
+
+        An upper bound on the distance to the whole path, to float rounding: enough to tell a point that
+        is surely near the path without projecting onto every segment.
+        """
+        nearest = math.inf
+        for sx, sy, dx, dy, _, len_sq, _, _ in self._segments[max(segment - 1, 0):segment + 2]:
+            t = _clip01(((px - sx) * dx + (py - sy) * dy) / len_sq)
+            ex, ey = sx + t * dx - px, sy + t * dy - py
+            nearest = min(nearest, math.sqrt(ex * ex + ey * ey))
+        return nearest
 
     def exit_point(self, centre_xy: np.ndarray, radius_m: float, s_from_m: float) -> tuple[float, np.ndarray] | None:
         """First point after ``s_from_m`` where the path leaves the circle, as (s, xy), or None.

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
+from typing import NamedTuple
 
 
 @dataclass(frozen=True)
@@ -20,8 +21,7 @@ class StallParams:
     motion_fraction: float = 0.25  # measured / visual motion below this share of the commanded is none
 
 
-@dataclass(frozen=True)
-class _Sample:
+class _Sample(NamedTuple):  # one per control tick: a tuple costs less to make than a frozen dataclass
     t_s: float
     commanded_mps: float
     measured_mps: float | None

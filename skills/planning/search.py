@@ -172,6 +172,25 @@ def plan_bfs(blocked: np.ndarray, known_free: np.ndarray | None,
     return _unreachable("bfs", known_free, start_rc, goal_rc, allow_unknown)
 
 
+_last_graph: tuple[tuple[int, ...], bytes, GridGraph] | None = None
+
+
+def _grid_graph(passable: np.ndarray) -> GridGraph:
+    """`build_grid_graph` of ``passable``; the last graph again when the mask is the same.
+
+    While the map does not change, every replan searches the same cells (the start and goal are
+    passable already), and building the graph costs several times the search. The graph is only read.
+    """
+    global _last_graph
+    key = (passable.shape, np.ascontiguousarray(passable).tobytes())
+    last = _last_graph
+    if last is not None and last[0] == key[0] and last[1] == key[1]:
+        return last[2]
+    graph = build_grid_graph(passable)
+    _last_graph = (key[0], key[1], graph)
+    return graph
+
+
 def plan_bfs_reference(blocked: np.ndarray, known_free: np.ndarray | None,
                        start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
                        allow_unknown: bool = True, avoid: np.ndarray | None = None,
@@ -187,7 +206,7 @@ def plan_bfs_reference(blocked: np.ndarray, known_free: np.ndarray | None,
     if failure is not None:
         return failure
     for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid, relaxed):
-        graph = build_grid_graph(passable)
+        graph = _grid_graph(passable)
         start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
         _, predecessors = breadth_first_order(graph.graph, start_node, directed=True,
                                               return_predecessors=True)
@@ -286,7 +305,7 @@ def plan_astar_reference(blocked: np.ndarray, known_free: np.ndarray | None,
         return failure
     lower_bound = octile_cells(start_rc, goal_rc)
     for pass_name, passable in _passes(blocked, known_free, start_rc, goal_rc, allow_unknown, avoid, relaxed):
-        graph = build_grid_graph(passable)
+        graph = _grid_graph(passable)
         start_node, goal_node = graph.node_of(*start_rc), graph.node_of(*goal_rc)
         predecessors = _bounded_dijkstra(_weighted(graph, cell_cost), start_node, goal_node,
                                          lower_bound)
