@@ -25,7 +25,7 @@ import numpy as np
 
 from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from skills.planning import clearance_cost, inflate, kernels, plan_path
-from skills.planning.search import plan_astar, plan_astar_reference, plan_bfs, plan_bfs_reference
+from skills.planning.search import forget_grid_graph, plan_astar, plan_astar_reference, plan_bfs, plan_bfs_reference
 
 GOAL_MS = {"bfs1000": 20.0, "astar1000": 40.0, "bfs200": 1.0}
 
@@ -161,7 +161,12 @@ def main() -> None:
              cost, slow_repeats),
         ]
         for name, new_fn, old_fn, cell_cost, n in cases:
-            new_ms, old_ms, new, old = timed_pair(new_fn, old_fn, n, min(n, slow_repeats))
+            # The reference searches keep the last graph for a replan on an unchanged map; every timed
+            # baseline call builds its own, as the planner did before.
+            def baseline(search=old_fn):
+                forget_grid_graph()
+                return search()
+            new_ms, old_ms, new, old = timed_pair(new_fn, baseline, n, min(n, slow_repeats))
             assert hasattr(new, "cells") and hasattr(old, "cells")
             if not (new.ok and old.ok):
                 raise SystemExit(f"{grid_name} {name}: no path ({new.reason} / {old.reason})")

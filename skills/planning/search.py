@@ -191,6 +191,12 @@ def _grid_graph(passable: np.ndarray) -> GridGraph:
     return graph
 
 
+def forget_grid_graph() -> None:
+    """Drop the kept graph, so the next reference search builds its own (a benchmark's fair baseline)."""
+    global _last_graph
+    _last_graph = None
+
+
 def plan_bfs_reference(blocked: np.ndarray, known_free: np.ndarray | None,
                        start_rc: tuple[int, int], goal_rc: tuple[int, int], *,
                        allow_unknown: bool = True, avoid: np.ndarray | None = None,
