@@ -131,8 +131,18 @@ class _Walker:
         self._zstd = zstandard.ZstdDecompressor()
 
     def walk(self, buf, start: int, end: int, top: bool) -> None:
+        """Handle each complete record in buf[start:end] (as ``_records`` yields them, in a plain loop:
+        this runs once per record of every kept chunk)."""
         out = self.out
-        for op, a, b in _records(buf, start, end):
+        head = _HEAD
+        pos = start
+        while pos + 9 <= end:
+            op, length = head.unpack_from(buf, pos)
+            a = pos + 9
+            b = a + length
+            if b > end:
+                return
+            pos = b
             if op == OP_MESSAGE:
                 self._message(buf, a, b)
             elif op == OP_CHUNK and top:
@@ -143,8 +153,8 @@ class _Walker:
                 (schema_id,) = _U16.unpack_from(buf, a)
                 self.schema_names[schema_id], _ = _string(buf, a + 2)
             elif op == OP_METADATA:
-                name, pos = _string(buf, a)
-                out.metadata[name], _ = _string_map(buf, pos)
+                name, at = _string(buf, a)
+                out.metadata[name], _ = _string_map(buf, at)
             elif op in (OP_DATA_END, OP_FOOTER) and top:
                 return
 
@@ -182,13 +192,13 @@ class _Walker:
 
     def _chunk(self, buf, a: int, b: int) -> None:
         _, _, size, _ = _CHUNK.unpack_from(buf, a)
+        if self.skipping and self.channels_from_summary and self._count_unwanted(buf, b, size):
+            return  # the chunk record is complete (walk checked its length): its index describes it
         compression, pos = _string(buf, a + _CHUNK.size)
         (length,) = _U64.unpack_from(buf, pos)
-        data = buf[pos + 8:pos + 8 + length]
         if pos + 8 + length > b:
             return
-        if self.skipping and self.channels_from_summary and self._count_unwanted(buf, b, size):
-            return
+        data = buf[pos + 8:pos + 8 + length]
         if compression == "zstd" and self.skipping and size > _WHOLE_CHUNK_BYTES:
             self._zstd_chunk(data, size)
             return
@@ -214,9 +224,14 @@ class _Walker:
         """
         entries: list[tuple[int, int, TopicCount]] = []
         channels = self.channels
-        for op, a, _ in _records(buf, at, len(buf)):
-            if op != OP_MESSAGE_INDEX:
+        end = len(buf)
+        pos = at
+        while pos + _HEAD.size <= end:  # the index records right after the chunk (a plain loop: hot)
+            op, record_length = _HEAD.unpack_from(buf, pos)
+            a = pos + _HEAD.size
+            if op != OP_MESSAGE_INDEX or a + record_length > end:
                 break
+            pos = a + record_length
             (channel_id,) = _U16.unpack_from(buf, a)
             entry = channels.get(channel_id)
             if entry is None or entry[3]:
