@@ -76,9 +76,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-time", type=positive_seconds, default=300.0, metavar="S",
                    help="sim time limit (default 300 s; with --processes: wall time from launch, start-up included)")
     p.add_argument("--threads", type=int, choices=[1, 2], default=2,
-                   help="lockstep: 2 (default) extracts ORB levels, renders depth and maps on a second core beside "
-                   "the serial render -> SLAM -> executive chain; 1 keeps everything on one thread. The run is "
-                   "the same either way, only its speed changes")
+                   help="lockstep: 2 (default) extracts ORB levels, renders depth, maps and writes the recording on a "
+                   "second core beside the serial render -> SLAM -> executive chain; 1 keeps everything on one "
+                   "thread. The run is the same either way, only its speed changes")
     p.add_argument("--processes", action="store_true",
                    help="the robot's own topology: every node in its own process (camera/simulator, SLAM, "
                    "perception, executive, arbiter, LCM bridge, recorder) meeting at a Zenoh router on a free "
