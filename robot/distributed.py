@@ -24,6 +24,7 @@ from bus import Bus, BusConfig, Node
 from bus.config import free_tcp_endpoint
 from bus.wait import Liveliness, wait_for_subscriber
 from bus_schemas import sk8o_msgs_pb2 as m
+from bus_schemas.lcm_link import private_lcm_url
 from bus_schemas.registry import TOPICS
 from common.received import Received
 from common.recording import RecordingError, read_messages
@@ -171,7 +172,7 @@ class DistributedRun:
         self.cfg = config
         self.status = status
         self.endpoint = free_tcp_endpoint()
-        self.lcm_url = config.lcm_url or _private_lcm_url()
+        self.lcm_url = config.lcm_url or private_lcm_url()  # ttl=0: never off this machine
         self.logdir = config.logdir or config.record.with_suffix(".logs")
         self.topology = SimulatedRobot(
             mission=config.mission, overrides=config.overrides, world=config.world, seed=config.seed,
@@ -258,13 +259,6 @@ class DistributedRun:
         except BaseException:
             self.close()
             raise
-
-
-def _private_lcm_url() -> str:
-    """A multicast port of its own (ttl=0: never off this machine) for this run's motor link."""
-    import random
-
-    return f"udpm://239.255.76.67:{random.randint(20000, 60000)}?ttl=0"
 
 
 # --- the summary, from the recording ---------------------------------------------------------------

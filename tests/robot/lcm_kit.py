@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import random
 import select
 import threading
 import time
@@ -11,11 +10,7 @@ from typing import Callable
 import lcm
 
 from bus_schemas.lcm_gen.sk8o_lcm import motion_ref_t
-
-
-def private_lcm_url() -> str:
-    """UDP multicast on loopback (ttl=0) on a random port, so parallel tests never hear each other."""
-    return f"udpm://239.255.76.67:{random.randint(20000, 60000)}?ttl=0"
+from bus_schemas.lcm_link import private_lcm_url  # noqa: F401 - the robot tests' own link
 
 
 def check_lcm_loopback(url: str) -> None:
