@@ -6,23 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from common.gridmap import FREE, LOGODDS_MAX, LOGODDS_MIN, GridGeometry
+from common.gridmap import FREE, LOGODDS_MIN, GridGeometry
 from skills.control import path as path_module
 from skills.control.free_space import _footprint_offsets, footprint_seen_free, free_ahead, free_along_segment
 from skills.control.path import Polyline
 from skills.planning.costmap import build_costmap
+from tests.control.corridor import corridor
 
 GEOMETRY = GridGeometry(0.1, 80, 40, -1.0, -2.0)  # x -1..7, y -2..2
 STRAIGHT = Polyline(np.array([[0.0, 0.0], [5.0, 0.0]]))
-
-
-def _grid(free_until_x_m: float, wall_x_m: float | None = None) -> np.ndarray:
-    log_odds = np.zeros(GEOMETRY.shape, dtype=np.float32)
-    x, y = GEOMETRY.centre_of(*np.indices(GEOMETRY.shape))
-    log_odds[(x < free_until_x_m) & (np.abs(y) < 1.5)] = LOGODDS_MIN
-    if wall_x_m is not None:
-        log_odds[(np.abs(x - wall_x_m) < 0.05) & (np.abs(y) < 1.5)] = LOGODDS_MAX
-    return log_odds
 
 
 def test_footprint_lookup_is_every_footprint_cell_seen_free():
@@ -39,22 +31,22 @@ def test_footprint_lookup_is_every_footprint_cell_seen_free():
 
 
 def test_each_costmap_answers_from_its_own_cells_in_any_order():
-    near = build_costmap(_grid(free_until_x_m=2.0), GEOMETRY)
-    far = build_costmap(_grid(free_until_x_m=6.0), GEOMETRY)
+    near = build_costmap(corridor(GEOMETRY, free_until_x_m=2.0), GEOMETRY)
+    far = build_costmap(corridor(GEOMETRY, free_until_x_m=6.0), GEOMETRY)
     for costmap, limit_m in [(near, 2.0), (far, 6.0), (near, 2.0), (far, 6.0)]:
         free = free_ahead(costmap, STRAIGHT, 0.0, (0.0, 0.0))
         assert free.reason == ("not seen free" if limit_m < 5.0 else "")
-        assert free.distance_m == free_ahead(build_costmap(_grid(limit_m), GEOMETRY), STRAIGHT, 0.0,
+        assert free.distance_m == free_ahead(build_costmap(corridor(GEOMETRY, limit_m), GEOMETRY), STRAIGHT, 0.0,
                                              (0.0, 0.0)).distance_m
 
 
 def test_the_robots_own_obstacle_distance_follows_the_robot():
     # After a stall the robot may stand nearer a wall than the clearance; it may go no nearer than it is.
-    costmap = build_costmap(_grid(free_until_x_m=6.0, wall_x_m=1.0), GEOMETRY)
+    costmap = build_costmap(corridor(GEOMETRY, free_until_x_m=6.0, wall_x_m=1.0), GEOMETRY)
     for x in [0.75, 0.6, 0.75, 0.3, 0.75]:
         robot = (x, 0.0)
         kept = free_along_segment(costmap, robot, (0.95, 0.0))
-        fresh = free_along_segment(build_costmap(_grid(6.0, 1.0), GEOMETRY), robot, (0.95, 0.0))
+        fresh = free_along_segment(build_costmap(corridor(GEOMETRY, 6.0, 1.0), GEOMETRY), robot, (0.95, 0.0))
         assert (kept.distance_m, kept.blocked_xy, kept.reason) == (fresh.distance_m, fresh.blocked_xy, fresh.reason)
 
 

@@ -14,6 +14,7 @@ from skills.control import free_space
 from skills.control.free_space import FootprintCheck, free_ahead, free_along_motion, free_along_segment
 from skills.control.path import Polyline
 from skills.planning.costmap import build_costmap
+from tests.control.corridor import corridor
 
 GEOMETRY = GridGeometry(0.1, 80, 40, -1.0, -2.0)  # x -1..7, y -2..2
 SHORTCUTS = ("_segment_clear", "_stretch_clear", "_arc_clear", "_all_clear")
@@ -88,20 +89,11 @@ def test_the_shortcuts_answer_the_open_floor():
 STRAIGHT = Polyline(np.array([[0.0, 0.0], [5.0, 0.0]]))
 
 
-def _corridor(free_until_x_m: float, wall_x_m: float | None = None) -> np.ndarray:
-    log_odds = np.zeros(GEOMETRY.shape, dtype=np.float32)
-    x, y = GEOMETRY.centre_of(*np.indices(GEOMETRY.shape))
-    log_odds[(x < free_until_x_m) & (np.abs(y) < 1.5)] = LOGODDS_MIN
-    if wall_x_m is not None:
-        log_odds[(np.abs(x - wall_x_m) < 0.05) & (np.abs(y) < 1.5)] = LOGODDS_MAX
-    return log_odds
-
-
 def test_pinned_answers():
     """Representative answers of the rule (docs/navigation.md), as it decided them before the shortcuts."""
-    open_floor = build_costmap(_corridor(6.0), GEOMETRY)
-    unseen = build_costmap(_corridor(2.0), GEOMETRY)
-    wall = build_costmap(_corridor(6.0, wall_x_m=3.0), GEOMETRY)
+    open_floor = build_costmap(corridor(GEOMETRY, 6.0), GEOMETRY)
+    unseen = build_costmap(corridor(GEOMETRY, 2.0), GEOMETRY)
+    wall = build_costmap(corridor(GEOMETRY, 6.0, wall_x_m=3.0), GEOMETRY)
     FreeAhead = free_space.FreeAhead
     assert free_ahead(open_floor, STRAIGHT, 0.0, (0.0, 0.0)) == FreeAhead(3.0)
     assert free_ahead(open_floor, STRAIGHT, 4.0, (4.0, 0.0)) == FreeAhead(1.0)
