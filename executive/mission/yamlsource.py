@@ -1,8 +1,10 @@
 """Safe YAML reading that keeps the line and column of every key and value.
 
 The file is only composed into YAML nodes (no Python objects are constructed from tags), then turned into
-small positioned values: YMap, YSeq, YScalar. Duplicate keys, tags, aliases that loop and syntax errors all
-become MissionErrors instead of exceptions, so a file with many problems reports them all.
+small positioned values: YMap, YSeq, YScalar. Plain text is composed from libyaml's events
+(executive.mission.yamlfast: the same nodes, much sooner), everything else by ruamel. Duplicate keys,
+tags, aliases that loop and syntax errors all become MissionErrors instead of exceptions, so a file with
+many problems reports them all.
 
 What a hostile file could make expensive is bounded (executive.mission.limits), each with a positioned error:
 the text's size, nesting and alias expansion are checked while composing, so an alias bomb or a list
@@ -24,6 +26,7 @@ from ruamel.yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 from common.yamlpos import mark_position
 from executive.mission.errors import MissionError, clip
 from executive.mission.limits import MAX_DEPTH, MAX_ERRORS, MAX_FILE_BYTES, MAX_SCALAR_CHARS, MAX_VALUES, kib
+from executive.mission.yamlfast import compose_plain
 
 __all__ = ["Pos", "YMap", "YSeq", "YScalar", "YValue", "read_yaml", "plain", "too_many_errors"]
 
@@ -299,9 +302,10 @@ def read_yaml(text: str, file: str) -> tuple[YValue | None, list[MissionError]]:
     if deep:
         return None, [MissionError(file, *deep, f"the document is nested deeper than {MAX_DEPTH} levels")]
     yaml = YAML(typ="safe", pure=True)
+    plain_nodes = compose_plain(text, yaml.resolver)
     yaml.Composer = _BoundedComposer
     try:
-        nodes = list(yaml.compose_all(io.StringIO(text)))
+        nodes = plain_nodes if plain_nodes is not None else list(yaml.compose_all(io.StringIO(text)))
     except _Refused as exc:
         return None, [MissionError(file, *mark_position(exc.mark), exc.message)]
     except RecursionError:  # defensive: _BoundedComposer stops nesting long before
