@@ -130,11 +130,14 @@ class Recorder:
 
 def run_recorder(node: Node, path: str | Path, topics: Iterable[str] | None,
                  status: Callable[[str], None] | None = None, duration_s: float | None = None,
-                 max_messages: int | None = None, foxglove: bool = True) -> Recorder:
-    """Record until SIGINT/SIGTERM, ``duration_s`` of wall time, or ``max_messages`` written."""
+                 max_messages: int | None = None, foxglove: bool = True,
+                 metadata: dict[str, str] | None = None) -> Recorder:
+    """Record until SIGINT/SIGTERM, ``duration_s`` of wall time, or ``max_messages`` written.
+
+    ``metadata`` joins the file's "sk8o" metadata record (what a rerun needs: common.run_metadata)."""
     from bus.node import install_signal_handlers
 
-    rec = Recorder(node, path, topics, foxglove=foxglove)
+    rec = Recorder(node, path, topics, foxglove=foxglove, metadata=metadata)
     if max_messages is not None:
         rec.limit(max_messages, node.stop_event)
     install_signal_handlers(node.stop_event)

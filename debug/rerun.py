@@ -166,7 +166,7 @@ def _mission_source(meta: dict[str, str], mission: str | None, overrides: Sequen
     recorded = mission or meta.get("mission")
     if not recorded:
         raise RerunError("the recording does not name its mission file (metadata 'sk8o'/'mission'); "
-                         "give one with --mission")
+                         "give one with --mission, and the run's --set values with --set")
     return recorded, [*recorded_overrides(meta.get("overrides", "")), *overrides]
 
 

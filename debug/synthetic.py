@@ -8,7 +8,6 @@ gives tests and benchmarks realistic recordings without the simulator's renderer
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,9 +20,11 @@ from common.geometry import R_BODY_OPTICAL, make_transform, quaternion_from_rota
 from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry, grid_to_msg
 from common.received import Received
 from common.recording import McapRecordingWriter
+from common.run_metadata import rerun_metadata
 from executive.inputs import InputCollector
 from executive.mission import load_mission
 from executive.runtime import Executive
+from skills.planning.kernels import implementation as planner_searches
 
 TICK_PERIOD_S = 1.0 / 15.0
 GRID_PERIOD_S = 1.5
@@ -116,8 +117,8 @@ def record_scripted_mission(path: str | Path, scenario: ScriptedScenario) -> Scr
     executive = Executive(mission, TICK_PERIOD_S)
     collector = InputCollector()
     log_odds, geometry = room_grid(scenario.obstacle)
-    metadata = {"mission": str(scenario.mission_path), "robot": "sk8o", "source": "scripted",
-                "overrides": json.dumps(list(scenario.overrides))}
+    metadata = {**rerun_metadata(scenario.mission_path, scenario.overrides, TICK_PERIOD_S, planner_searches()),
+                "robot": "sk8o", "source": "scripted"}
     x_m = y_m = yaw_rad = 0.0
     travelled_m = 0.0
     speed_mps = yaw_rate_rps = 0.0

@@ -18,6 +18,7 @@ from bus import Bus, Clock, Node
 from bus_schemas import sk8o_msgs_pb2 as m
 from common.clock import SimClock, nanoseconds
 from common.received import Received
+from common.run_metadata import DEFAULT_TICK_RATE_HZ
 from executive.inputs import INPUT_TOPICS, InputCollector
 from executive.mission.model import Mission
 from executive.runtime import Executive, TickResult
@@ -101,7 +102,7 @@ class ExecutiveNode(Node):
     """`sk8o node executive MISSION`: the mission tree ticked at ``rate_hz`` on the node clock."""
 
     def __init__(self, mission: Mission, bus: Bus | None = None, clock: Clock | None = None,
-                 rate_hz: float = 15.0, owns_bus: bool | None = None) -> None:
+                 rate_hz: float = DEFAULT_TICK_RATE_HZ, owns_bus: bool | None = None) -> None:
         super().__init__("executive", bus, clock, owns_bus)
         self.period_s = 1.0 / rate_hz
         self.executive = Executive(mission, control_period_s=self.period_s)

@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from bus.wait import Liveliness
+from common.run_metadata import DEFAULT_TICK_RATE_HZ, metadata_arguments, rerun_metadata
+from skills.planning.kernels import implementation_of_a_new_process
 
 ROLES = ("router", "recorder", "sim", "bridge", "arbiter", "slam", "perception", "executive")
 """Every process of the simulated robot, in dependency order (inputs before their consumers)."""
@@ -78,7 +80,8 @@ class SimulatedRobot:
             if self.record is None:
                 raise ValueError("no recording asked for")
             topics = ["--topics", *self.record_topics] if self.record_topics else []
-            return Role(name, tuple(sk8o_argv("record", "-o", str(self.record), *topics, *self._bus(name))),
+            return Role(name, tuple(sk8o_argv("record", "-o", str(self.record), *topics,
+                                              *_rerun_arguments(self.mission, self.overrides), *self._bus(name))),
                         "recorder")
         if name == "sim":
             return Role(name, tuple(sk8o_argv("node", "sim", "--world", self.world, "--seed", str(self.seed),
@@ -124,7 +127,8 @@ class RobotProcesses:
             if self.record is None:
                 raise ValueError("no recording asked for")
             topics = ["--topics", *self.record_topics] if self.record_topics else []
-            return Role(name, tuple(sk8o_argv("record", "-o", str(self.record), *topics, *bus)), "recorder")
+            return Role(name, tuple(sk8o_argv("record", "-o", str(self.record), *topics,
+                                              *_rerun_arguments(self.mission, self.overrides), *bus)), "recorder")
         if name in ("camera", "bridge", "arbiter"):
             token = "realsense" if name == "camera" else name  # the node's own name on the bus
             return Role(name, tuple(sk8o_argv("node", name, "--config", str(self.config))), token)
@@ -137,6 +141,13 @@ class RobotProcesses:
 
     def roles(self) -> list[Role]:
         return [self.role(n) for n in ROBOT_ROLES if n != "recorder" or self.record]
+
+
+def _rerun_arguments(mission: Path, overrides: tuple[str, ...]) -> list[str]:
+    """The recorder's `--metadata` for a rerun of the executive process this topology starts (its default
+    rate; the searches of this environment, which the executive process shares)."""
+    return metadata_arguments(rerun_metadata(mission, overrides, 1.0 / DEFAULT_TICK_RATE_HZ,
+                                             implementation_of_a_new_process()))
 
 
 class NodeProcess:

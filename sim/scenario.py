@@ -14,11 +14,9 @@ motors get zero from then on) and ends the run ``CONTACT_STOP_S`` later, so the 
 from __future__ import annotations
 
 import copy
-import json
 import math
 import time
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 from typing import Callable, cast
 
 import numpy as np
@@ -32,6 +30,7 @@ from common.clock import nanoseconds
 from common.foxglove_channels import FoxgloveChannels
 from common.recording import McapRecordingWriter
 from common.recording_thread import BackgroundWriter
+from common.run_metadata import rerun_metadata
 from executive.inputs import InputCollector
 from executive.mission import load_mission
 from executive.mission.worlds import mission_world
@@ -202,11 +201,9 @@ class ScenarioRunner:
         if config.record:
             writer = McapRecordingWriter(config.record, foxglove=FoxgloveChannels() if config.foxglove else None,
                                          metadata={
-                "mission": str(Path(config.mission).resolve()), "overrides": json.dumps(list(config.overrides)),
-                "control_period_s": repr(PERIOD_S),
+                **rerun_metadata(config.mission, config.overrides, PERIOD_S, planner_searches()),
                 "world": self.world.name, "seed": str(config.seed), "pose_source": config.pose_source,
-                "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot,
-                "planner_searches": planner_searches()})
+                "resolution": f"{config.width}x{config.height}", "robot": self.bus.robot})
             # With a second core the recording's compression and writes leave the serial chain.
             self.writer = BackgroundWriter(writer) if config.threads > 1 else writer
         for node in self.nodes.values():

@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from common.run_metadata import DEFAULT_TICK_RATE_HZ
 from sk8o.busargs import (
     add_bus_arguments,
     bus_config_from_args,
@@ -43,7 +44,8 @@ def register(sub: argparse._SubParsersAction) -> None:
             k.add_argument("mission", help="mission YAML file")
             k.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                            help="override a mission parameter, e.g. --set goal.x=4.0")
-            k.add_argument("--rate", type=positive_number, default=15.0, help="tick rate in Hz (default 15)")
+            k.add_argument("--rate", type=positive_number, default=DEFAULT_TICK_RATE_HZ,
+                           help=f"tick rate in Hz (default {DEFAULT_TICK_RATE_HZ:g})")
         elif name == "perception":
             k.add_argument("--pose-topic", choices=["slam/pose", "sim/truth"], default="slam/pose",
                            help="where map-frame poses come from (default slam/pose)")

@@ -29,6 +29,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--max-messages", type=positive_int, default=None, metavar="N", help="stop after N messages")
     p.add_argument("--raw-only", action="store_true",
                    help="record the bus messages only, without the derived Foxglove channels")
+    p.add_argument("--metadata", type=_metadata_entry, action="append", default=[], metavar="KEY=VALUE",
+                   help="store KEY=VALUE in the recording's 'sk8o' metadata (repeatable); `sk8o rerun` reads "
+                   "mission, overrides (a JSON list of --set texts), control_period_s and planner_searches "
+                   "from there. The process topologies pass them for you")
     p.add_argument("--recover", type=Path, metavar="BROKEN", default=None,
                    help="rewrite a recording cut off by a crash into a valid MCAP (-o FIXED)")
     add_bus_arguments(p)
@@ -45,10 +49,17 @@ def run(args: argparse.Namespace) -> int:
     node = Node("recorder", Bus(bus_config_from_args(args)))
     line = StatusLine()
     rec = run_recorder(node, out, args.topics, status=line.update, duration_s=args.duration,
-                       max_messages=args.max_messages, foxglove=not args.raw_only)
+                       max_messages=args.max_messages, foxglove=not args.raw_only, metadata=dict(args.metadata))
     node.close()
     line.done(f"{rec.status()} -> {out}")
     return 0
+
+
+def _metadata_entry(text: str) -> tuple[str, str]:
+    key, equals, value = text.partition("=")
+    if not equals or not key.strip():
+        raise argparse.ArgumentTypeError(f"'{text}' is not KEY=VALUE")
+    return key.strip(), value
 
 
 def _recover(args: argparse.Namespace) -> int:

@@ -32,12 +32,14 @@ def run(args: argparse.Namespace) -> int:
     from bus import Node
     from bus.node import install_signal_handlers
     from bus.recorder import Recorder
+    from common.run_metadata import DEFAULT_TICK_RATE_HZ, rerun_metadata
     from executive.mission import MissionErrors, load_mission
     from executive.node import ExecutiveNode
     from perception.node import PerceptionConfig, PerceptionNode
     from perception.slam_node import SlamNode
     from robot.config import RobotConfigError, load_robot_config
     from robot.launch import RobotLaunchError, start_robot
+    from skills.planning.kernels import implementation as planner_searches
 
     try:
         mission = load_mission(args.mission, overrides=args.set)
@@ -61,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
     recorder = None
     if args.record:  # one file for the bus and the raw LCM link
         recorder_node = Node("recorder", bus)
-        recorder = Recorder(recorder_node, args.record, metadata={"mission": str(args.mission.resolve())})
+        recorder = Recorder(recorder_node, args.record, metadata=rerun_metadata(
+            args.mission, args.set, 1.0 / DEFAULT_TICK_RATE_HZ, planner_searches()))
     try:
         stack = start_robot(config, bus=bus, lcm_writer=recorder.writer if recorder else None)
     except RobotLaunchError as exc:

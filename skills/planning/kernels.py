@@ -33,6 +33,7 @@ The searches:
 
 from __future__ import annotations
 
+import importlib.util
 import math
 import os
 import threading
@@ -568,6 +569,14 @@ def implementation() -> str:
     so a rerun uses the recorded run's.
     """
     return "numba" if available() else "scipy"
+
+
+def implementation_of_a_new_process() -> str:
+    """What `implementation()` says in a new process of this environment, found without loading numba
+    (a launcher names its executive process's searches for the recording without paying the load)."""
+    if os.environ.get("SK8O_PLANNING_KERNELS", "1") == "0" or importlib.util.find_spec("numba") is None:
+        return "scipy"
+    return "numba"
 
 
 @contextmanager

@@ -149,6 +149,8 @@ BAD_VALUES = [
     (["sim", MISSION, "--record-camera-every", "-1"], "whole number >= 0"),
     (["record", "--duration", "-1"], "finite number of seconds > 0"),
     (["record", "--max-messages", "0"], "whole number >= 1"),
+    (["record", "--metadata", "mission"], "'mission' is not KEY=VALUE"),
+    (["record", "--metadata", "=x"], "'=x' is not KEY=VALUE"),
     (["replay", "run.mcap", "--start-offset", "-2"], "finite number of seconds >= 0"),
     (["echo", "slam/pose", "--timeout", "nan"], "finite number of seconds >= 0"),
     (["mission", "status", "--timeout", "-1"], "finite number of seconds > 0"),

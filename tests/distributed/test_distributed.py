@@ -15,6 +15,7 @@ from pathlib import Path
 import pytest
 
 from bus_schemas.lcm_link import MOTION_REF_CHANNEL
+from debug.rerun import format_report, rerun_recording
 from executive.mission import load_mission
 from executive.mission.worlds import mission_world
 from robot.distributed import DistributedConfig, DistributedRun
@@ -61,6 +62,11 @@ def test_processes_started_in_reverse_order_run_the_mission_and_the_bridge_drive
     assert summary.frames_published >= summary.latency_samples
     assert {p.role for p in summary.processes} == set(ROLES) and all(p.cpu_s > 0 for p in summary.processes)
     assert 0.0 < summary.first_command_s <= summary.startup_s
+    # The recorder process names the executive's mission and --set values: the rerun needs neither
+    # retyped, and without the --set values it would report a divergence that never happened.
+    report = rerun_recording(cfg.record)
+    assert (report.mission_file, report.overrides) == (str(MISSION.resolve()), list(SHORT))
+    assert report.identical, format_report(report)
 
 
 def test_slam_killed_mid_drive_stops_the_robot_at_once_and_the_mission_ends_cleanly(tmp_path):
