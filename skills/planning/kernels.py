@@ -559,7 +559,12 @@ def available(exact_either_way: bool = False) -> bool:
     """
     if _CHOSEN and (exact_either_way or not _CHOSEN[-1]):
         return False
-    return os.environ.get("SK8O_PLANNING_KERNELS", "1") != "0" and compiled() is not None
+    return not _turned_off() and compiled() is not None
+
+
+def _turned_off() -> bool:
+    """``SK8O_PLANNING_KERNELS=0``: the scipy searches even where numba is installed."""
+    return os.environ.get("SK8O_PLANNING_KERNELS", "1") == "0"
 
 
 def implementation() -> str:
@@ -574,7 +579,7 @@ def implementation() -> str:
 def implementation_of_a_new_process() -> str:
     """What `implementation()` says in a new process of this environment, found without loading numba
     (a launcher names its executive process's searches for the recording without paying the load)."""
-    if os.environ.get("SK8O_PLANNING_KERNELS", "1") == "0" or importlib.util.find_spec("numba") is None:
+    if _turned_off() or importlib.util.find_spec("numba") is None:
         return "scipy"
     return "numba"
 
