@@ -1,7 +1,8 @@
 """Keyframes and the database used for relocalisation and loop detection.
 
 A keyframe keeps its map points in its own camera frame, so moving the keyframe (pose-graph
-correction) moves its points with it: nothing else has to be rewritten after a loop closes.
+correction) moves its points with it: nothing else has to be rewritten after a loop closes. Each
+point is refined by the depth of every later frame that tracks against it (:meth:`Keyframe.set_points`).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
+from common.geometry import invert_transform
 from perception.slam.features import FrameFeatures
 
 
@@ -22,7 +24,25 @@ class Keyframe:
     uv_px: np.ndarray  # (M, 2) keypoints that have depth
     descriptors: np.ndarray  # (M, 32)
     points_kf_m: np.ndarray  # (M, 3) in the keyframe's camera frame
+    # Information of each point's position (1 / sigma^2, in units of the depth noise's k^-2): its
+    # first depth reading gives 1 / z^4, each fused observation adds its own.
+    information: np.ndarray = field(default_factory=lambda: np.zeros(0))
     _cache: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        if self.information.shape[0] != self.points_kf_m.shape[0]:
+            self.information = depth_information(self.points_kf_m[:, 2])
+
+    def set_points(self, rows: np.ndarray, points_map_m: np.ndarray, information: np.ndarray) -> None:
+        """Refined positions (given in the map frame) and their information for some of the points.
+
+        A point read once carries that one frame's depth noise (8 cm at 4 m on a D455) into every
+        pose tracked against it; the tracker averages later readings in and writes them back here.
+        """
+        T_kf_map = invert_transform(self.T_map_kf)
+        self.points_kf_m[rows] = points_map_m @ T_kf_map[:3, :3].T + T_kf_map[:3, 3]
+        self.information[rows] = information
+        self._cache = None
 
     @classmethod
     def from_features(cls, index: int, stamp_s: float, T_map_kf: np.ndarray,
@@ -40,6 +60,11 @@ class Keyframe:
             points = self.points_kf_m @ self.T_map_kf[:3, :3].T + self.T_map_kf[:3, 3]
             self._cache = (self.T_map_kf.copy(), points)
         return self._cache[1]
+
+
+def depth_information(z_m: np.ndarray) -> np.ndarray:
+    """1 / sigma^2 of a depth reading, up to the sensor's constant: stereo depth noise grows as z^2."""
+    return 1.0 / np.maximum(z_m, 0.1) ** 4
 
 
 @dataclass

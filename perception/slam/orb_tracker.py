@@ -1,10 +1,11 @@
 """The default RGB-D tracker, built on OpenCV: ORB + depth map points, PnP against a local map.
 
 Per frame: ORB features; map points of the recent keyframes projected with the constant-velocity
-prediction and matched near their projection; PnP RANSAC + refinement; a keyframe when the view
-has moved on. When too few inliers remain the tracker says ``lost`` (the robot stops) and then
-tries every frame to relocalise against the keyframe database. New keyframes are checked against
-old ones for a loop; a verified loop adds an edge to the pose graph, which is re-solved.
+prediction and matched near their projection; PnP RANSAC + refinement; the inliers' depth averaged
+into their map points; a keyframe when the view has moved on. When too few inliers remain the
+tracker says ``lost`` (the robot stops) and then tries every frame to relocalise against the
+keyframe database. New keyframes are checked against old ones for a loop; a verified loop adds an
+edge to the pose graph, which is re-solved.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import numpy as np
 from common.camera import Intrinsics
 from common.geometry import invert_transform
 from perception.slam.features import FrameFeatures, Matches, OrbExtractor, OrbParams, brute_force_match, guided_match
-from perception.slam.keyframes import Keyframe, KeyframeDatabase
+from perception.slam.keyframes import Keyframe, KeyframeDatabase, depth_information
 from perception.slam.pnp import PnpResult, solve_pnp
 from perception.slam.posegraph import Edge, optimise_pose_graph
 from perception.slam.types import SlamInputError, TrackingState, TrackQuality, TrackResult, validate_frame
@@ -53,6 +54,12 @@ class OrbTrackerConfig:
     loop_min_inliers: int = 60
     loop_max_correction_m: float = 1.0
     loop_weight: float = 1.0
+    # Map points average the depth of every frame whose PnP keeps them as inliers (Keyframe.fuse);
+    # a reading further than fusion_gate_sigmas from the point (in the two readings' combined
+    # sigma, depth_sigma_per_m2 * z^2 each) is left out as a mismatch or an occlusion.
+    fuse_map_points: bool = True
+    depth_sigma_per_m2: float = 0.005  # D455: sigma = k * z^2, 2 % at 4 m
+    fusion_gate_sigmas: float = 3.0
     # Frames are taken as rectified (the simulator renders an ideal pinhole); set True for a stream
     # whose pixels still carry the intrinsics' lens distortion.
     undistort: bool = False
@@ -71,6 +78,18 @@ class OrbTrackerConfig:
             raise ValueError(f"unknown ORB setting(s) {unknown_orb}; known: "
                              f"{sorted(OrbParams.__dataclass_fields__)}")
         return cls(orb=OrbParams(**orb_values), **values)
+
+
+@dataclass(frozen=True)
+class _MapInliers:
+    """The PnP inliers of a local-map solve: keyframe and row of each map point, its keypoint, and
+    the point's map position and information as matched."""
+
+    keyframe: np.ndarray
+    row: np.ndarray
+    keypoint: np.ndarray
+    points_map_m: np.ndarray
+    information: np.ndarray
 
 
 def _rotation_angle_deg(R: np.ndarray) -> float:
@@ -106,6 +125,7 @@ class OrbTracker:
         self._velocity = np.eye(4)
         self._lost = False
         self._recent: list[int] = []
+        self._inlier_points: _MapInliers | None = None  # the last local-map solve's, for fusion
         self._ref = -1
         self._last_loop_kf = -10**9
         self.loop_closures: list[tuple[int, int, float]] = []  # (old kf, new kf, correction m)
@@ -161,6 +181,7 @@ class OrbTracker:
                          predicted: np.ndarray | None = None) -> TrackResult:
         if predicted is None:
             predicted = self._T_last @ self._velocity
+        self._inlier_points = None
         result, matches = self._match_and_solve(features, predicted, self._local_window())
         if result is None or result.inlier_count < self.config.min_inliers:
             # The motion model may have missed (a jolt): try the reference keyframe without a pose.
@@ -170,13 +191,38 @@ class OrbTracker:
                                                         self._local_window())
                 if result is None or result.inlier_count < fallback.inlier_count:
                     result, matches = fallback, fb_matches
+                    self._inlier_points = None  # matched to one keyframe's points, not the window's
         inliers = 0 if result is None else result.inlier_count
         quality = TrackQuality(inliers, matches, features.count)
         if result is None or inliers < self.config.min_inliers:
             self._lost = True
             return TrackResult(TrackingState.LOST, self._T_last.copy(), quality,
                                f"tracking lost: {inliers} inliers < {self.config.min_inliers}", stamp_s)
+        if self.config.fuse_map_points and self._inlier_points is not None:
+            self._fuse(self._inlier_points, result.T_map_camera, features)
         return self._accept(result.T_map_camera, features, quality, stamp_s, TrackingState.OK, "")
+
+    def _fuse(self, inliers: "_MapInliers", T_map_camera: np.ndarray, features: FrameFeatures) -> None:
+        """This frame's depth of each inlier, averaged into its map point (in the map frame, which
+        is the same average as in the keyframe's) and written back to the keyframe that holds it."""
+        with_depth = features.has_depth[inliers.keypoint]
+        order = np.argsort(inliers.keyframe[with_depth], kind="stable")
+        owner = inliers.keyframe[with_depth][order]
+        row = inliers.row[with_depth][order]
+        held_map = inliers.points_map_m[with_depth][order]
+        held = inliers.information[with_depth][order]
+        p_cam = features.points_camera_m[inliers.keypoint[with_depth][order]]
+        observed_map = p_cam @ T_map_camera[:3, :3].T + T_map_camera[:3, 3]
+        observed = depth_information(p_cam[:, 2])
+        gate = (self.config.fusion_gate_sigmas * self.config.depth_sigma_per_m2) ** 2
+        agrees = np.sum((observed_map - held_map) ** 2, axis=1) < gate * (1.0 / held + 1.0 / observed)
+        owner, row, held, observed = owner[agrees], row[agrees], held[agrees], observed[agrees]
+        total = held + observed
+        fused_map = (held_map[agrees] * held[:, None] + observed_map[agrees] * observed[:, None]) / total[:, None]
+        keyframes, starts = np.unique(owner, return_index=True)
+        ends = np.append(starts[1:], owner.shape[0]) if owner.size else starts
+        for k, a, b in zip(keyframes, starts, ends, strict=True):
+            self.db.keyframes[int(k)].set_points(row[a:b], fused_map[a:b], total[a:b])
 
     def _relocalise(self, features: FrameFeatures, stamp_s: float) -> TrackResult:
         votes = self.db.similarity_votes(features.descriptors[:: max(1, features.count // 500)])
@@ -290,14 +336,20 @@ class OrbTracker:
         kfs = [self.db.keyframes[k] for k in window]
         points = np.vstack([kf.points_map_m() for kf in kfs])
         descriptors = np.vstack([kf.descriptors for kf in kfs])
+        information = np.concatenate([kf.information for kf in kfs])
+        # Which keyframe holds each stacked point, and at which row: what the inliers are fused into.
+        owner = np.concatenate([np.full(kf.points_kf_m.shape[0], k) for k, kf in zip(window, kfs, strict=True)])
+        row = np.concatenate([np.arange(kf.points_kf_m.shape[0]) for kf in kfs])
         T_cam_map = invert_transform(predicted)
         p_cam = points @ T_cam_map[:3, :3].T + T_cam_map[:3, 3]
         in_front = p_cam[:, 2] > 0.1
         p_cam, points, descriptors = p_cam[in_front], points[in_front], descriptors[in_front]
+        owner, row, information = owner[in_front], row[in_front], information[in_front]
         uv = self._project(p_cam)
         w, h = self.intrinsics.width, self.intrinsics.height
         inside = (uv[:, 0] >= 0) & (uv[:, 0] < w) & (uv[:, 1] >= 0) & (uv[:, 1] < h)
         uv, points, descriptors = uv[inside], points[inside], descriptors[inside]
+        owner, row, information = owner[inside], row[inside], information[inside]
         best: tuple[PnpResult | None, int] = (None, 0)
         for radius in (self._radius_px, 3.0 * self._radius_px):
             m = guided_match(uv, descriptors, features, radius)
@@ -305,6 +357,9 @@ class OrbTracker:
                                self._reproj_px, self.config.ransac_iterations, guess_T_map_camera=predicted)
             if result is not None and (best[0] is None or result.inlier_count > best[0].inlier_count):
                 best = (result, m.count)
+                inliers = m.query[result.inliers]
+                self._inlier_points = _MapInliers(owner[inliers], row[inliers], m.train[result.inliers],
+                                                  points[inliers], information[inliers])
             if result is not None and result.inlier_count >= self.config.keyframe_min_inliers:
                 break
         return best
