@@ -55,7 +55,7 @@ class FrameFeatures:
     def tree(self) -> cKDTree:
         """k-d tree over the keypoints, built on first use."""
         if self._tree is None:
-            self._tree = cKDTree(self.uv_px)
+            self._tree = cKDTree(self.uv_px, balanced_tree=False)  # sliding midpoint: quicker to build
         return self._tree
 
 
@@ -107,18 +107,20 @@ def sample_depth_m(depth_m: np.ndarray, uv_px: np.ndarray, max_step: float = 0.0
     h, w = depth_m.shape
     u = np.clip(uv_px[:, 0].astype(np.float64), 0, w - 1.001)
     v = np.clip(uv_px[:, 1].astype(np.float64), 0, h - 1.001)
-    c0 = np.floor(u).astype(np.int64)
-    r0 = np.floor(v).astype(np.int64)
+    c0 = u.astype(np.int64)  # u, v >= 0, so truncation is the floor
+    r0 = v.astype(np.int64)
     fu = u - c0
     fv = v - r0
-    quad = np.stack((depth_m[r0, c0], depth_m[r0, c0 + 1], depth_m[r0 + 1, c0],
-                     depth_m[r0 + 1, c0 + 1]), axis=1).astype(np.float64)
+    top_left = r0 * w + c0
+    quad = depth_m.ravel()[np.stack((top_left, top_left + 1, top_left + w, top_left + w + 1), axis=1)]
+    quad = quad.astype(np.float64)
     with np.errstate(divide="ignore", invalid="ignore"):
-        inv = 1.0 / quad
-        wts = np.stack(((1 - fu) * (1 - fv), fu * (1 - fv), (1 - fu) * fv, fu * fv), axis=1)
-        z = 1.0 / np.sum(inv * wts, axis=1)
-        spread = (quad.max(axis=1) - quad.min(axis=1)) / quad.min(axis=1)
-    bad = ~np.all(np.isfinite(quad) & (quad > 0), axis=1) | ~(spread <= max_step)
+        gu, gv = 1.0 - fu, 1.0 - fv
+        inverse = gu * gv / quad[:, 0] + fu * gv / quad[:, 1] + gu * fv / quad[:, 2] + fu * fv / quad[:, 3]
+        z = 1.0 / inverse
+        nearest = quad.min(axis=1)
+        spread = (quad.max(axis=1) - nearest) / nearest
+    bad = ~(nearest > 0) | ~np.isfinite(quad).all(axis=1) | ~(spread <= max_step)
     z[bad] = np.nan
     return z
 
@@ -171,11 +173,16 @@ def guided_match(projected_uv_px: np.ndarray, map_descriptors: np.ndarray, frame
     valid = idx < frame.count
     safe = np.where(valid, idx, 0)
     dist = hamming(map_descriptors[:, None, :], frame.descriptors[safe])  # (M, k)
-    dist = np.where(valid, dist, 10_000)
-    order = np.argsort(dist, axis=1)
-    best = np.take_along_axis(dist, order[:, :1], axis=1)[:, 0]
-    second = np.take_along_axis(dist, order[:, 1:2], axis=1)[:, 0] if k > 1 else np.full_like(best, 10_000)
-    best_idx = np.take_along_axis(safe, order[:, :1], axis=1)[:, 0]
+    dist[~valid] = 10_000
+    rows = np.arange(dist.shape[0])
+    first = np.argmin(dist, axis=1)  # the first of equals, as a stable sort would put it
+    best = dist[rows, first]
+    best_idx = safe[rows, first]
+    if k > 1:
+        dist[rows, first] = 10_000
+        second = dist.min(axis=1)
+    else:
+        second = np.full_like(best, 10_000)
     keep = (best <= max_distance) & (best < ratio * second)
     query = np.flatnonzero(keep)
     return _unique_train(query, best_idx[keep].astype(np.int64), best[keep])

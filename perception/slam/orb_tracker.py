@@ -343,13 +343,12 @@ class OrbTracker:
         T_cam_map = invert_transform(predicted)
         p_cam = points @ T_cam_map[:3, :3].T + T_cam_map[:3, 3]
         in_front = p_cam[:, 2] > 0.1
-        p_cam, points, descriptors = p_cam[in_front], points[in_front], descriptors[in_front]
-        owner, row, information = owner[in_front], row[in_front], information[in_front]
-        uv = self._project(p_cam)
+        with np.errstate(divide="ignore", invalid="ignore"):  # the points behind are dropped here
+            uv = self._project(p_cam)
         w, h = self.intrinsics.width, self.intrinsics.height
-        inside = (uv[:, 0] >= 0) & (uv[:, 0] < w) & (uv[:, 1] >= 0) & (uv[:, 1] < h)
-        uv, points, descriptors = uv[inside], points[inside], descriptors[inside]
-        owner, row, information = owner[inside], row[inside], information[inside]
+        seen = in_front & (uv[:, 0] >= 0) & (uv[:, 0] < w) & (uv[:, 1] >= 0) & (uv[:, 1] < h)
+        uv, points, descriptors = uv[seen], points[seen], descriptors[seen]
+        owner, row, information = owner[seen], row[seen], information[seen]
         best: tuple[PnpResult | None, int] = (None, 0)
         for radius in (self._radius_px, 3.0 * self._radius_px):
             m = guided_match(uv, descriptors, features, radius)

@@ -36,6 +36,14 @@ def _to_T_map_camera(rvec: np.ndarray, tvec: np.ndarray) -> np.ndarray:
 
 def reprojection_errors_px(points_map: np.ndarray, uv_px: np.ndarray, T_map_camera: np.ndarray,
                            K: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """Pixel distance of each observation from its point's projection (a pinhole is projected here,
+    three times a frame, at a fraction of cv2.projectPoints' cost)."""
+    if not np.any(dist):
+        T_camera_map = invert_transform(T_map_camera)
+        p = points_map @ T_camera_map[:3, :3].T + T_camera_map[:3, 3]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x, y = p[:, 0] / p[:, 2], p[:, 1] / p[:, 2]
+        return np.hypot(K[0, 0] * x + K[0, 1] * y + K[0, 2] - uv_px[:, 0], K[1, 1] * y + K[1, 2] - uv_px[:, 1])
     rvec, tvec = _to_rvec_tvec(T_map_camera)
     projected, _ = cv2.projectPoints(points_map.astype(np.float64), rvec, tvec, K, dist)
     return np.linalg.norm(projected.reshape(-1, 2) - uv_px, axis=1)
@@ -68,13 +76,15 @@ def solve_pnp(points_map: np.ndarray, uv_px: np.ndarray, K: np.ndarray, dist: np
         if not ok or found is None or len(found) < min_points:
             return None
         inliers = found.ravel()
-    for _ in range(2):
+    for _ in range(2):  # refine, take the inliers of the refined pose, refine again if they changed
         rvec, tvec = cv2.solvePnPRefineLM(obj[inliers], img[inliers], K, dist, rvec, tvec)
         T = _to_T_map_camera(rvec, tvec)
         err = reprojection_errors_px(obj, img, T, K, dist)
         refreshed = np.flatnonzero(err < reprojection_px)
         if refreshed.shape[0] < min_points:
             return None
+        if np.array_equal(refreshed, inliers):  # converged: the same points would refine to the same pose
+            break
         inliers = refreshed
     return PnpResult(_to_T_map_camera(rvec, tvec), inliers)
 
