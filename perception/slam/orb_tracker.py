@@ -126,6 +126,7 @@ class OrbTracker:
         self._lost = False
         self._recent: list[int] = []
         self._inlier_points: _MapInliers | None = None  # the last local-map solve's, for fusion
+        self._fused: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # this frame's (keypoint, point, info)
         self._ref = -1
         self._last_loop_kf = -10**9
         self.loop_closures: list[tuple[int, int, float]] = []  # (old kf, new kf, correction m)
@@ -137,6 +138,7 @@ class OrbTracker:
 
     def track(self, colour_rgb: np.ndarray, depth_m: np.ndarray, stamp_s: float) -> TrackResult:
         validate_frame(colour_rgb, depth_m)
+        self._fused = None  # only this frame's fusion may seed this frame's keyframe
         if colour_rgb.shape[:2] != (self.intrinsics.height, self.intrinsics.width):
             raise SlamInputError(
                 f"frame is {colour_rgb.shape[1]}x{colour_rgb.shape[0]} but the tracker was built for "
@@ -211,7 +213,8 @@ class OrbTracker:
         row = inliers.row[with_depth][order]
         held_map = inliers.points_map_m[with_depth][order]
         held = inliers.information[with_depth][order]
-        p_cam = features.points_camera_m[inliers.keypoint[with_depth][order]]
+        keypoint = inliers.keypoint[with_depth][order]
+        p_cam = features.points_camera_m[keypoint]
         observed_map = p_cam @ T_map_camera[:3, :3].T + T_map_camera[:3, 3]
         observed = depth_information(p_cam[:, 2])
         gate = (self.config.fusion_gate_sigmas * self.config.depth_sigma_per_m2) ** 2
@@ -219,6 +222,7 @@ class OrbTracker:
         owner, row, held, observed = owner[agrees], row[agrees], held[agrees], observed[agrees]
         total = held + observed
         fused_map = (held_map[agrees] * held[:, None] + observed_map[agrees] * observed[:, None]) / total[:, None]
+        self._fused = (keypoint[agrees], fused_map, total)
         keyframes, starts = np.unique(owner, return_index=True)
         ends = np.append(starts[1:], owner.shape[0]) if owner.size else starts
         for k, a, b in zip(keyframes, starts, ends, strict=True):
@@ -282,7 +286,12 @@ class OrbTracker:
 
     def _add_keyframe(self, features: FrameFeatures, T_map_kf: np.ndarray, stamp_s: float) -> int:
         index = len(self.db)
-        self.db.add(Keyframe.from_features(index, stamp_s, T_map_kf, features))
+        keyframe = Keyframe.from_features(index, stamp_s, T_map_kf, features)
+        if self._fused is not None:  # points it shares with the map start from their fused positions
+            keypoint, fused_map, total = self._fused
+            rows = np.cumsum(features.has_depth)[keypoint] - 1
+            keyframe.set_points(rows, fused_map, total)
+        self.db.add(keyframe)
         if self._ref >= 0:
             T_ref_new = invert_transform(self.db.keyframes[self._ref].T_map_kf) @ T_map_kf
             self.edges.append(Edge(self._ref, index, T_ref_new))

@@ -70,3 +70,18 @@ def test_readings_far_outside_the_depth_noise_are_not_fused(still_view):
                                   lambda k: _noisy(depth, k, scale=1.3 if k == 1 else 1.0))
     after = _point_errors_m(tracker, depth)
     assert np.sqrt(np.mean(after ** 2)) < np.sqrt(np.mean(first ** 2)) / 3.0
+
+
+def test_a_new_keyframe_starts_its_shared_points_from_the_fused_map(still_view):
+    """After the still frames, a step big enough for a keyframe: the points it shares with the map
+    carry the map's information, not one reading's."""
+    colour, depth = still_view
+    tracker, _ = _track_still(OrbTrackerConfig(), colour, depth, lambda k: _noisy(depth, k))
+    T_moved = camera_pose(0.35, 0.0, 0.3)
+    moved_colour, moved_depth = render(T_moved, INTRINSICS)
+    result = tracker.track(moved_colour, _noisy(moved_depth, 99), FRAMES / 15.0)
+    assert result.keyframe_added, result.reason
+    new = tracker.db.keyframes[-1]
+    one_reading = 1.0 / np.maximum(new.points_kf_m[:, 2], 0.1) ** 4
+    inherited = new.information > 1.5 * one_reading
+    assert inherited.sum() >= 30, f"only {inherited.sum()} of {inherited.size} points start from the map"
