@@ -54,7 +54,7 @@ class OrbTrackerConfig:
     loop_min_inliers: int = 60
     loop_max_correction_m: float = 1.0
     loop_weight: float = 1.0
-    # Map points average the depth of every frame whose PnP keeps them as inliers (Keyframe.fuse);
+    # Map points average the depth of every frame whose PnP keeps them as inliers (OrbTracker._fuse);
     # a reading further than fusion_gate_sigmas from the point (in the two readings' combined
     # sigma, depth_sigma_per_m2 * z^2 each) is left out as a mismatch or an occlusion.
     fuse_map_points: bool = True
