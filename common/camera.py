@@ -47,7 +47,11 @@ class Intrinsics:
         )
 
 
+# D455 stereo depth noise: sigma = k * z^2, 2 % at 4 m (mapping's ray margins, SLAM's point fusion).
+D455_DEPTH_SIGMA_PER_M2 = 0.005
+
 # The thesis' D455 at 640x480. Distortion order is OpenCV's (k1, k2, p1, p2, k3).
+
 D455_640x480 = Intrinsics(
     width=640,
     height=480,

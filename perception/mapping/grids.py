@@ -17,6 +17,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from common.camera import D455_DEPTH_SIGMA_PER_M2
 from common.gridmap import LOGODDS_MAX, LOGODDS_MIN, GridGeometry
 from perception.mapping.binning import FrameBins, suppress_range_smear
 from perception.mapping.raycast import cast_free, select_rays
@@ -105,7 +106,7 @@ class CountConfig:
     noise_threshold_points: float = 40.0  # accumulated full-resolution points before a cell is occupied
     samples_per_cell: float = 2.5
     clear_margin_sigmas: float = 2.0  # rays stop this many depth-noise sigmas short of their end
-    depth_sigma_k_per_m: float = 0.005  # D455: sigma = k * range^2 (2 % at 4 m)
+    depth_sigma_k_per_m: float = D455_DEPTH_SIGMA_PER_M2  # sigma = k * range^2
 
 
 class CountGrid(GrowingGrid):
@@ -162,7 +163,7 @@ class LogOddsConfig:
     clamp_max: float = LOGODDS_MAX
     samples_per_cell: float = 2.5
     clear_margin_sigmas: float = 2.0  # rays stop this many depth-noise sigmas short of their end
-    depth_sigma_k_per_m: float = 0.005  # D455: sigma = k * range^2 (2 % at 4 m)
+    depth_sigma_k_per_m: float = D455_DEPTH_SIGMA_PER_M2  # sigma = k * range^2
     stop_above: float | None = None  # cells already this certain also stop rays (None: only this frame's hits)
     # The D455 measures nothing nearer than 0.4 m: a cell seen occupied that is now this close to the
     # camera is not cleared by rays passing over it (its depth is invalid, not free). 0.4 m + a cell.

@@ -17,11 +17,11 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from common.camera import Intrinsics
+from common.camera import D455_DEPTH_SIGMA_PER_M2, Intrinsics
 from common.geometry import invert_transform
 from perception.slam.features import FrameFeatures, Matches, OrbExtractor, OrbParams, brute_force_match, guided_match
 from perception.slam.keyframes import Keyframe, KeyframeDatabase, depth_information
-from perception.slam.pnp import PnpResult, solve_pnp
+from perception.slam.pnp import PnpResult, project_px, solve_pnp
 from perception.slam.posegraph import Edge, optimise_pose_graph
 from perception.slam.types import SlamInputError, TrackingState, TrackQuality, TrackResult, validate_frame
 
@@ -58,7 +58,7 @@ class OrbTrackerConfig:
     # a reading further than fusion_gate_sigmas from the point (in the two readings' combined
     # sigma, depth_sigma_per_m2 * z^2 each) is left out as a mismatch or an occlusion.
     fuse_map_points: bool = True
-    depth_sigma_per_m2: float = 0.005  # D455: sigma = k * z^2, 2 % at 4 m
+    depth_sigma_per_m2: float = D455_DEPTH_SIGMA_PER_M2
     fusion_gate_sigmas: float = 3.0
     # Frames are taken as rectified (the simulator renders an ideal pinhole); set True for a stream
     # whose pixels still carry the intrinsics' lens distortion.
@@ -90,6 +90,10 @@ class _MapInliers:
     keypoint: np.ndarray
     points_map_m: np.ndarray
     information: np.ndarray
+
+
+# The points one frame fused, by keypoint: (keypoint index, map position, information).
+_Fused = tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
 def _rotation_angle_deg(R: np.ndarray) -> float:
@@ -125,8 +129,6 @@ class OrbTracker:
         self._velocity = np.eye(4)
         self._lost = False
         self._recent: list[int] = []
-        self._inlier_points: _MapInliers | None = None  # the last local-map solve's, for fusion
-        self._fused: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # this frame's (keypoint, point, info)
         self._ref = -1
         self._last_loop_kf = -10**9
         self.loop_closures: list[tuple[int, int, float]] = []  # (old kf, new kf, correction m)
@@ -138,7 +140,6 @@ class OrbTracker:
 
     def track(self, colour_rgb: np.ndarray, depth_m: np.ndarray, stamp_s: float) -> TrackResult:
         validate_frame(colour_rgb, depth_m)
-        self._fused = None  # only this frame's fusion may seed this frame's keyframe
         if colour_rgb.shape[:2] != (self.intrinsics.height, self.intrinsics.width):
             raise SlamInputError(
                 f"frame is {colour_rgb.shape[1]}x{colour_rgb.shape[0]} but the tracker was built for "
@@ -183,30 +184,32 @@ class OrbTracker:
                          predicted: np.ndarray | None = None) -> TrackResult:
         if predicted is None:
             predicted = self._T_last @ self._velocity
-        self._inlier_points = None
-        result, matches = self._match_and_solve(features, predicted, self._local_window())
+        result, matches, on_map = self._match_and_solve(features, predicted, self._local_window())
         if result is None or result.inlier_count < self.config.min_inliers:
             # The motion model may have missed (a jolt): try the reference keyframe without a pose.
             fallback, fb_matches = self._solve_against(self.db.keyframes[self._ref], features)
             if fallback is not None and fallback.inlier_count >= self.config.min_inliers:
-                result, matches = self._match_and_solve(features, fallback.T_map_camera,
-                                                        self._local_window())
+                result, matches, on_map = self._match_and_solve(features, fallback.T_map_camera,
+                                                                self._local_window())
                 if result is None or result.inlier_count < fallback.inlier_count:
-                    result, matches = fallback, fb_matches
-                    self._inlier_points = None  # matched to one keyframe's points, not the window's
+                    # matched to one keyframe's points, not the window's: nothing to fuse
+                    result, matches, on_map = fallback, fb_matches, None
         inliers = 0 if result is None else result.inlier_count
         quality = TrackQuality(inliers, matches, features.count)
         if result is None or inliers < self.config.min_inliers:
             self._lost = True
             return TrackResult(TrackingState.LOST, self._T_last.copy(), quality,
                                f"tracking lost: {inliers} inliers < {self.config.min_inliers}", stamp_s)
-        if self.config.fuse_map_points and self._inlier_points is not None:
-            self._fuse(self._inlier_points, result.T_map_camera, features)
-        return self._accept(result.T_map_camera, features, quality, stamp_s, TrackingState.OK, "")
+        fused = self._fuse(on_map, result.T_map_camera, features) \
+            if self.config.fuse_map_points and on_map is not None else None
+        return self._accept(result.T_map_camera, features, quality, stamp_s, TrackingState.OK, "", fused)
 
-    def _fuse(self, inliers: "_MapInliers", T_map_camera: np.ndarray, features: FrameFeatures) -> None:
+    def _fuse(self, inliers: "_MapInliers", T_map_camera: np.ndarray, features: FrameFeatures) -> "_Fused":
         """This frame's depth of each inlier, averaged into its map point (in the map frame, which
-        is the same average as in the keyframe's) and written back to the keyframe that holds it."""
+        is the same average as in the keyframe's) and written back to the keyframe that holds it.
+
+        Returns the fused points by keypoint, for a keyframe made of this frame.
+        """
         with_depth = features.has_depth[inliers.keypoint]
         order = np.argsort(inliers.keyframe[with_depth], kind="stable")
         owner = inliers.keyframe[with_depth][order]
@@ -222,11 +225,11 @@ class OrbTracker:
         owner, row, held, observed = owner[agrees], row[agrees], held[agrees], observed[agrees]
         total = held + observed
         fused_map = (held_map[agrees] * held[:, None] + observed_map[agrees] * observed[:, None]) / total[:, None]
-        self._fused = (keypoint[agrees], fused_map, total)
         keyframes, starts = np.unique(owner, return_index=True)
         ends = np.append(starts[1:], owner.shape[0]) if owner.size else starts
         for k, a, b in zip(keyframes, starts, ends, strict=True):
             self.db.keyframes[int(k)].set_points(row[a:b], fused_map[a:b], total[a:b])
+        return keypoint[agrees], fused_map, total
 
     def _relocalise(self, features: FrameFeatures, stamp_s: float) -> TrackResult:
         votes = self.db.similarity_votes(features.descriptors[:: max(1, features.count // 500)])
@@ -260,12 +263,12 @@ class OrbTracker:
                            f"{self.config.relocalisation_min_inliers}", stamp_s)
 
     def _accept(self, T_map_camera: np.ndarray, features: FrameFeatures, quality: TrackQuality,
-                stamp_s: float, state: TrackingState, reason: str) -> TrackResult:
+                stamp_s: float, state: TrackingState, reason: str, fused: "_Fused | None" = None) -> TrackResult:
         self._velocity = invert_transform(self._T_last) @ T_map_camera
         self._T_last = T_map_camera
         keyframe_added = loop_closed = False
         if self._needs_keyframe(T_map_camera, quality):
-            new = self._add_keyframe(features, T_map_camera, stamp_s)
+            new = self._add_keyframe(features, T_map_camera, stamp_s, fused)
             keyframe_added = True
             if self.config.loop_closure:
                 loop_closed = self._try_loop_closure(new, features)
@@ -284,11 +287,12 @@ class OrbTracker:
                     or _rotation_angle_deg(T_ref_cam[:3, :3]) > self.config.keyframe_rotation_deg
                     or quality.inliers < self.config.keyframe_min_inliers)
 
-    def _add_keyframe(self, features: FrameFeatures, T_map_kf: np.ndarray, stamp_s: float) -> int:
+    def _add_keyframe(self, features: FrameFeatures, T_map_kf: np.ndarray, stamp_s: float,
+                      fused: "_Fused | None" = None) -> int:
         index = len(self.db)
         keyframe = Keyframe.from_features(index, stamp_s, T_map_kf, features)
-        if self._fused is not None:  # points it shares with the map start from their fused positions
-            keypoint, fused_map, total = self._fused
+        if fused is not None:  # points it shares with the map start from their fused positions
+            keypoint, fused_map, total = fused
             rows = np.cumsum(features.has_depth)[keypoint] - 1
             keyframe.set_points(rows, fused_map, total)
         self.db.add(keyframe)
@@ -341,7 +345,8 @@ class OrbTracker:
     # ---------------------------------------------------------------- matching
 
     def _match_and_solve(self, features: FrameFeatures, predicted: np.ndarray,
-                         window: list[int]) -> tuple[PnpResult | None, int]:
+                         window: list[int]) -> tuple[PnpResult | None, int, "_MapInliers | None"]:
+        """The best PnP against the window's points, its match count, and its inliers on the map."""
         kfs = [self.db.keyframes[k] for k in window]
         points = np.vstack([kf.points_map_m() for kf in kfs])
         descriptors = np.vstack([kf.descriptors for kf in kfs])
@@ -352,22 +357,20 @@ class OrbTracker:
         T_cam_map = invert_transform(predicted)
         p_cam = points @ T_cam_map[:3, :3].T + T_cam_map[:3, 3]
         in_front = p_cam[:, 2] > 0.1
-        with np.errstate(divide="ignore", invalid="ignore"):  # the points behind are dropped here
-            uv = self._project(p_cam)
+        uv = project_px(p_cam, self._K, self._dist)  # the points behind are dropped below
         w, h = self.intrinsics.width, self.intrinsics.height
         seen = in_front & (uv[:, 0] >= 0) & (uv[:, 0] < w) & (uv[:, 1] >= 0) & (uv[:, 1] < h)
         uv, points, descriptors = uv[seen], points[seen], descriptors[seen]
         owner, row, information = owner[seen], row[seen], information[seen]
-        best: tuple[PnpResult | None, int] = (None, 0)
+        best: tuple[PnpResult | None, int, _MapInliers | None] = (None, 0, None)
         for radius in (self._radius_px, 3.0 * self._radius_px):
             m = guided_match(uv, descriptors, features, radius)
             result = solve_pnp(points[m.query], features.uv_px[m.train], self._K, self._dist,
                                self._reproj_px, self.config.ransac_iterations, guess_T_map_camera=predicted)
             if result is not None and (best[0] is None or result.inlier_count > best[0].inlier_count):
-                best = (result, m.count)
                 inliers = m.query[result.inliers]
-                self._inlier_points = _MapInliers(owner[inliers], row[inliers], m.train[result.inliers],
-                                                  points[inliers], information[inliers])
+                best = (result, m.count, _MapInliers(owner[inliers], row[inliers], m.train[result.inliers],
+                                                     points[inliers], information[inliers]))
             if result is not None and result.inlier_count >= self.config.keyframe_min_inliers:
                 break
         return best
@@ -378,10 +381,3 @@ class OrbTracker:
         result = solve_pnp(points, features.uv_px[m.train], self._K, self._dist,
                            self._reproj_px, self.config.ransac_iterations)
         return result, m.count
-
-    def _project(self, p_cam: np.ndarray) -> np.ndarray:
-        if np.any(self._dist != 0.0):
-            uv, _ = cv2.projectPoints(p_cam, np.zeros(3), np.zeros(3), self._K, self._dist)
-            return uv.reshape(-1, 2)
-        i = self.intrinsics
-        return np.column_stack((i.fx * p_cam[:, 0] / p_cam[:, 2] + i.cx, i.fy * p_cam[:, 1] / p_cam[:, 2] + i.cy))

@@ -39,19 +39,23 @@ def _to_T_map_camera(rvec: np.ndarray, tvec: np.ndarray) -> np.ndarray:
     return invert_transform(T_camera_map)
 
 
+def project_px(p_cam: np.ndarray, K: np.ndarray, dist: np.ndarray) -> np.ndarray:
+    """Pixels of camera-frame points: a pinhole in numpy (a fraction of cv2.projectPoints' cost, and
+    this runs several times a frame), OpenCV's model where the lens has distortion."""
+    if np.any(dist):
+        uv, _ = cv2.projectPoints(p_cam.astype(np.float64), np.zeros(3), np.zeros(3), K, dist)
+        return uv.reshape(-1, 2)
+    with np.errstate(divide="ignore", invalid="ignore"):  # points behind the camera are the caller's
+        return np.column_stack((K[0, 0] * p_cam[:, 0] / p_cam[:, 2] + K[0, 2],
+                                K[1, 1] * p_cam[:, 1] / p_cam[:, 2] + K[1, 2]))
+
+
 def reprojection_errors_px(points_map: np.ndarray, uv_px: np.ndarray, T_map_camera: np.ndarray,
                            K: np.ndarray, dist: np.ndarray) -> np.ndarray:
-    """Pixel distance of each observation from its point's projection (a pinhole is projected here,
-    three times a frame, at a fraction of cv2.projectPoints' cost)."""
-    if not np.any(dist):
-        T_camera_map = invert_transform(T_map_camera)
-        p = points_map @ T_camera_map[:3, :3].T + T_camera_map[:3, 3]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x, y = p[:, 0] / p[:, 2], p[:, 1] / p[:, 2]
-        return np.hypot(K[0, 0] * x + K[0, 1] * y + K[0, 2] - uv_px[:, 0], K[1, 1] * y + K[1, 2] - uv_px[:, 1])
-    rvec, tvec = _to_rvec_tvec(T_map_camera)
-    projected, _ = cv2.projectPoints(points_map.astype(np.float64), rvec, tvec, K, dist)
-    return np.linalg.norm(projected.reshape(-1, 2) - uv_px, axis=1)
+    """Pixel distance of each observation from its point's projection."""
+    T_camera_map = invert_transform(T_map_camera)
+    p_cam = points_map @ T_camera_map[:3, :3].T + T_camera_map[:3, 3]
+    return np.linalg.norm(project_px(p_cam, K, dist) - uv_px, axis=1)
 
 
 def solve_pnp(points_map: np.ndarray, uv_px: np.ndarray, K: np.ndarray, dist: np.ndarray,
